@@ -1,0 +1,1 @@
+"""The `fuzzy` command (installed as the package `fuzzyrules_cli`)."""

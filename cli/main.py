@@ -1,0 +1,224 @@
+"""`fuzzy`: check and evaluate `.rules` files. Thin: parse arguments, call fuzzyrules, render, exit."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+# Recent typer vendors click, older typer depends on it: find click's usage-error base either way.
+ClickException = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
+Abort = typer.Abort
+
+import fuzzyrules
+from fuzzyrules.errors import FuzzyRulesError, error
+from fuzzyrules_cli import render
+from fuzzyrules_cli.files import write_atomic
+
+EXIT_OK = 0
+EXIT_INVALID_INPUT = 1
+EXIT_USAGE = 2
+EXIT_INTERNAL = 3
+EXIT_INTERRUPTED = 130
+
+app = typer.Typer(
+    name="fuzzy", help="Fuzzy controllers written in .rules files: check them, evaluate them (T1 and IT2).",
+    context_settings={"help_option_names": ["-h", "--help"]}, no_args_is_help=True, add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+class Format(str, Enum):
+    text = "text"
+    json = "json"
+
+
+class Kind(str, Enum):
+    t1 = "t1"
+    it2 = "it2"
+
+
+class Reducer(str, Enum):
+    km = "km"
+    ekm = "ekm"
+    eiasc = "eiasc"
+    exhaustive = "exhaustive"
+
+
+def _console() -> Console:
+    return Console(highlight=False, soft_wrap=False)
+
+
+def _fail(console: Console, e: FuzzyRulesError, fmt: Format = Format.text) -> None:
+    if fmt is Format.json:
+        console.print_json(json.dumps({"ok": False, "diagnostics": [d.to_dict() for d in e.diagnostics]}))
+    else:
+        for d in e.diagnostics:
+            render.diagnostic(console, d, e.sources)
+    raise typer.Exit(EXIT_INVALID_INPUT)
+
+
+@app.command()
+def check(
+    files: Annotated[list[Path], typer.Argument(help="The .rules files to check.", show_default=False)],
+    strict: Annotated[bool, typer.Option("--strict", help="Warnings fail too (exit 1).")] = False,
+    fmt: Annotated[Format, typer.Option("--format", help="text for people, json for machines.")] = Format.text,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print diagnostics only, no summary.")] = False,
+) -> None:
+    """Report every problem of each file (file:line:col, the source line, a hint); on success, a summary."""
+    console = _console()
+    failed = False
+    report = []
+    for path in files:
+        loaded = fuzzyrules.read(path)
+        errors = [d for d in loaded.diagnostics if d.severity == "error"]
+        warnings = [d for d in loaded.diagnostics if d.severity == "warning"]
+        failed |= bool(errors) or (strict and bool(warnings))
+        if fmt is Format.json:
+            report.append({"path": str(path), "ok": loaded.ok and not (strict and warnings),
+                           "diagnostics": [d.to_dict() for d in loaded.diagnostics]})
+            continue
+        for d in loaded.diagnostics:
+            render.diagnostic(console, d, loaded.sources)
+        if loaded.ok and not quiet:
+            render.summary(console, loaded.document)
+        if loaded.diagnostics:
+            console.print(f"{path}: {len(errors)} error(s), {len(warnings)} warning(s)", highlight=False)
+    if fmt is Format.json:
+        print(json.dumps({"ok": not failed, "files": report}, indent=2))
+    raise typer.Exit(EXIT_INVALID_INPUT if failed else EXIT_OK)
+
+
+def _parse_inputs(pairs: list[str]) -> dict[str, float]:
+    values = {}
+    for pair in pairs:
+        name, sep, value = pair.partition("=")
+        try:
+            if not sep or not name.strip():
+                raise ValueError
+            values[name.strip()] = float(value)
+        except ValueError:
+            raise typer.BadParameter(f"expected NAME=NUMBER, got {pair!r}", param_hint="--input") from None
+    return values
+
+
+def _read_csv(path: Path) -> dict[str, np.ndarray]:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise FuzzyRulesError([error(f"cannot read {path}: {e.strerror}")]) from None
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        raise FuzzyRulesError([error(f"{path} is empty: expected a header line of input names")])
+    header, body = [h.strip() for h in rows[0]], [r for r in rows[1:] if r]
+    columns: dict[str, list[float]] = {h: [] for h in header}
+    for number, row in enumerate(body, start=2):
+        if len(row) != len(header):
+            raise FuzzyRulesError([error(f"{path}:{number}: expected {len(header)} values, got {len(row)}")])
+        for h, cell in zip(header, row):
+            try:
+                columns[h].append(float(cell))
+            except ValueError:
+                raise FuzzyRulesError([error(f"{path}:{number}: '{cell}' in column '{h}' is not a number")]) from None
+    return {h: np.array(v) for h, v in columns.items()}
+
+
+@app.command("eval")
+def evaluate(
+    file: Annotated[Path, typer.Argument(help="The .rules file.", show_default=False)],
+    controller: Annotated[str | None, typer.Option("--controller", "-c", help="Controller or system name.")] = None,
+    kind: Annotated[Kind, typer.Option("--type", "-t", help="Type-1 or interval type-2.")] = Kind.t1,
+    reducer: Annotated[Reducer | None, typer.Option(help="IT2 type reducer (default: the file's).")] = None,
+    fou_scale: Annotated[float, typer.Option(help="0 = no uncertainty, 1 = as written, >1 wider.")] = 1.0,
+    inputs: Annotated[list[str] | None, typer.Option("--input", "-i", help="NAME=VALUE, repeated.")] = None,
+    csv_path: Annotated[Path | None, typer.Option("--csv", help="A CSV of input points (header: names).")] = None,
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Write the CSV results here (atomically).")] = None,
+    explain: Annotated[bool, typer.Option("--explain", help="Print memberships, firings and reductions.")] = False,
+    fmt: Annotated[Format, typer.Option("--format", help="text or json.")] = Format.text,
+) -> None:
+    """Evaluate a controller or system at one point (--input) or at every row of a CSV (--csv)."""
+    console = _console()
+    if (csv_path is None) == (not inputs):
+        raise typer.BadParameter("give either --input NAME=VALUE (one point) or --csv FILE (a batch)")
+    point = _parse_inputs(inputs or [])
+    try:
+        document = fuzzyrules.load(file)
+        ev = fuzzyrules.compile(document, controller, kind.value, reducer=reducer.value if reducer else None,
+                                fou_scale=fou_scale)
+        values = _read_csv(csv_path) if csv_path is not None else point
+        outputs = ev.evaluate(values)
+        bounds = ev.evaluate_interval(values) if kind is Kind.it2 and hasattr(ev, "evaluate_interval") else {}
+        traces = ev.explain(point) if explain and csv_path is None else None
+    except FuzzyRulesError as e:
+        _fail(console, e, fmt)
+    if csv_path is not None:
+        _write_batch(values, outputs, bounds, out, fmt)
+        return
+    result = {k: float(v) for k, v in outputs.items()}
+    interval = {k: [float(lo), float(hi)] for k, (lo, hi) in bounds.items()}
+    if fmt is Format.json:
+        print(json.dumps({"inputs": point, "outputs": result, **({"intervals": interval} if interval else {})}))
+        return
+    if traces is not None:
+        for title, trace in (traces.items() if isinstance(traces, dict) else [(None, traces)]):
+            render.explanation(console, trace, title)
+    for name, y in result.items():
+        extra = f"  [y_l, y_r] = [{interval[name][0]:.6g}, {interval[name][1]:.6g}]" if name in interval else ""
+        console.print(escape(f"{name} = {y:.6g}{extra}"), highlight=False)
+
+
+def _write_batch(values, outputs, bounds, out: Path | None, fmt: Format) -> None:
+    names = list(values) + list(outputs) + [f"{k}_{e}" for k in bounds for e in ("l", "r")]
+    columns = [values[k] for k in values] + [outputs[k] for k in outputs]
+    columns += [b for k in bounds for b in bounds[k]]
+    rows = np.column_stack([np.ravel(c) for c in columns]) if columns else np.empty((0, 0))
+    if fmt is Format.json:
+        text = json.dumps([dict(zip(names, map(float, r))) for r in rows]) + "\n"
+    else:
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(names)
+        writer.writerows([[repr(float(v)) for v in r] for r in rows])
+        text = buffer.getvalue()
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        write_atomic(out, text)
+
+
+def main() -> None:
+    """Console entry point: usage errors exit 2, bad input 1, Ctrl-C 130, and never a traceback."""
+    try:
+        code = app(standalone_mode=False)
+    except typer.Exit as e:
+        code = e.exit_code
+    except KeyboardInterrupt:
+        print("fuzzy: interrupted", file=sys.stderr)
+        sys.exit(EXIT_INTERRUPTED)
+    except FuzzyRulesError as e:
+        for d in e.diagnostics:
+            render.diagnostic(Console(stderr=True), d, e.sources)
+        sys.exit(EXIT_INVALID_INPUT)
+    except ClickException as e:
+        e.show()
+        sys.exit(e.exit_code)
+    except Abort:
+        print("fuzzy: interrupted", file=sys.stderr)
+        sys.exit(EXIT_INTERRUPTED)
+    except Exception as e:  # noqa: BLE001  the last line of defence: one line, not a traceback
+        print(f"fuzzy: internal error: {type(e).__name__}: {e} (please report it)", file=sys.stderr)
+        sys.exit(EXIT_INTERNAL)
+    sys.exit(code or EXIT_OK)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,106 @@
+"""Rich rendering of diagnostics, documents and evaluation results. The only place that prints."""
+
+from __future__ import annotations
+
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+from rich.tree import Tree
+
+from fuzzyrules.compile.controller import Explanation
+from fuzzyrules.errors import Diagnostic
+from fuzzyrules.model.document import Document
+from fuzzyrules.model.render import render_rule, render_variable, table_cells
+from fuzzyrules.model.system import Signal
+
+_STYLE = {"error": "bold red", "warning": "bold yellow", "note": "bold cyan"}
+
+
+def diagnostic(console: Console, d: Diagnostic, sources: dict[str, str]) -> None:
+    """`file:line:col: severity: message`, the source line with a caret run under the span, the hint."""
+    where = f"{d.span}: " if d.span else ""
+    console.print(f"[bold]{escape(where)}[/bold][{_STYLE[d.severity]}]{d.severity}:[/] {escape(d.message)}",
+                  highlight=False, soft_wrap=True)
+    text = sources.get(d.span.path) if d.span else None
+    if text is not None:
+        lines = text.split("\n")
+        if 1 <= d.span.line <= len(lines):
+            line = lines[d.span.line - 1].replace("\t", " ")
+            end = d.span.end_column if d.span.end_line == d.span.line else len(line) + 1
+            width = max(1, min(end, len(line) + 1) - d.span.column)
+            gutter = f"{d.span.line:>5} | "
+            console.print(f"[dim]{gutter}[/dim]{escape(line)}", highlight=False, soft_wrap=True)
+            console.print(f"[dim]{' ' * (len(gutter) - 2)}| [/dim]{' ' * (d.span.column - 1)}"
+                          f"[{_STYLE[d.severity]}]{'^' * width}[/]", highlight=False, soft_wrap=True)
+    if d.hint:
+        console.print(f"[dim]      = hint:[/dim] {escape(d.hint)}", highlight=False, soft_wrap=True)
+
+
+def summary(console: Console, document: Document) -> None:
+    """Counts, then every controller's variables and tables, and every system's wiring as a tree."""
+    n_vars = sum(len(c.inputs) + len(c.outputs) for c in document.controllers)
+    n_terms = sum(len(v.terms) for c in document.controllers for v in (*c.inputs, *c.outputs))
+    n_rules = sum(len(c.rules()) for c in document.controllers)
+    console.print(f"[bold green]ok[/] {escape(document.path)}: {len(document.controllers)} controller(s), "
+                  f"{len(document.systems)} system(s), {n_vars} variables, {n_terms} terms, {n_rules} rules",
+                  highlight=False)
+    for c in document.controllers:
+        console.print(f"\n[bold]controller {escape(c.name)}[/bold]  ({len(c.rules())} rules, "
+                      f"and {c.settings.t_norm}, defuzzify {c.settings.defuzzifier}, reduce {c.settings.reducer})",
+                      highlight=False)
+        for v in (*c.inputs, *c.outputs):
+            console.print(f"  {v.role:<6} {escape(render_variable(v))}", highlight=False)
+        for source in c.body:
+            if source.kind == "table":
+                grid = table_cells(source)
+                outs = " / ".join(o.name for o in source.outputs)
+                table = Table(title=f"{source.row_variable.name} x {source.column_variable.name} -> {outs}",
+                              title_justify="left")
+                for head in grid[0]:
+                    table.add_column(escape(head), justify="center")
+                for row in grid[1:]:
+                    table.add_row(*(escape(x) for x in row))
+                console.print(table)
+            else:
+                for r in source.rules:
+                    console.print(f"  {escape(render_rule(r))}", highlight=False)
+    for s in document.systems:
+        tree = Tree(f"[bold]system {escape(s.name)}[/bold]  inputs: {escape(', '.join(s.input_names))}")
+        for layer in s.layers:
+            branch = tree.add(f"layer [bold]{escape(layer.name.name)}[/bold]")
+            for i in layer.instances:
+                wires = ", ".join(f"{w.port.name} <- {w.source if isinstance(w.source, Signal) else w.source:g}"
+                                  if not isinstance(w.source, Signal) else f"{w.port.name} <- {w.source}"
+                                  for w in i.wires)
+                branch.add(f"{escape(i.name.name)} = {escape(i.controller.name)}({escape(wires)})")
+        outs = tree.add("outputs")
+        for o in s.outputs:
+            outs.add(f"{escape(o.name.name)} <- {escape(str(o.source))}")
+        console.print(tree)
+
+
+def explanation(console: Console, e: Explanation, title: str | None = None) -> None:
+    """Memberships, firing rules and each output's reduction, as tables."""
+    console.print(f"[bold]{escape(title or e.controller)}[/bold] ({e.kind}) at "
+                  + ", ".join(f"{k}={v:g}" for k, v in e.inputs.items()), highlight=False)
+    members = Table("variable", "term", "mu_lo", "mu_hi", title="memberships", title_justify="left")
+    for var, terms in e.memberships.items():
+        for term, (lo, hi) in terms.items():
+            members.add_row(var, term, f"{lo:.6g}", f"{hi:.6g}")
+    console.print(members)
+    rules = Table("#", "rule", "w_lo", "w_hi", title="rules that fire", title_justify="left")
+    for index, text, lo, hi in e.rules:
+        if hi > 0:
+            rules.add_row(str(index + 1), escape(text), f"{lo:.6g}", f"{hi:.6g}")
+    console.print(rules)
+    for name, out in e.outputs.items():
+        table = Table("term", "c_lo", "c_hi", "F_lo", "F_hi", title=f"output {name}", title_justify="left")
+        for term, c_lo, c_hi, f_lo, f_hi in out.items:
+            table.add_row(term, f"{c_lo:.6g}", f"{c_hi:.6g}", f"{f_lo:.6g}", f"{f_hi:.6g}")
+        if out.items:
+            console.print(table)
+        switches = ""
+        if out.switch_left is not None:
+            switches = f"  switch points L={out.switch_left} R={out.switch_right}"
+        console.print(f"  {name}: y_l={out.y_l:.6g} y_r={out.y_r:.6g} y={out.y:.6g}{switches}"
+                      + ("" if out.fired else "  (no rule fired: default)"), highlight=False)

@@ -1,0 +1,56 @@
+"""Model -> numpy evaluators (T1 or IT2), for controllers and hierarchical systems."""
+
+from __future__ import annotations
+
+from fuzzyrules.compile.controller import ControllerEvaluator, Explanation, OutputTrace
+from fuzzyrules.compile.system import SystemEvaluator
+from fuzzyrules.errors import CompileError, error
+from fuzzyrules.model.document import Document
+from fuzzyrules.suggest import did_you_mean
+
+Evaluator = ControllerEvaluator | SystemEvaluator
+
+
+def compile(document: Document, name: str | None = None, kind: str = "t1", *, reducer: str | None = None,
+            fou_scale: float = 1.0, resolution: int | None = None, sampling: str | None = None,
+            clamp: bool = True) -> Evaluator:
+    """Compile a controller or system of `document` into an evaluator.
+
+    Args:
+        document: a checked document (from `fuzzyrules.load`).
+        name: the controller or system; may be omitted when the file defines a single system, or no
+            system and a single controller.
+        kind: "t1" or "it2".
+        reducer: IT2 type reducer overriding the file's: "km", "ekm", "eiasc" or "exhaustive".
+        fou_scale: 0 = no uncertainty (IT2 equals T1), 1 = the footprints as written, > 1 wider.
+        resolution: samples of output universes (centroids), overriding the file's.
+        sampling: "midpoint" (fuzzylite) or "inclusive" (MATLAB), overriding the file's.
+        clamp: clamp inputs to their universes (else out-of-universe inputs are an error).
+    """
+    if reducer is not None and reducer not in ("km", "ekm", "eiasc", "exhaustive"):
+        raise CompileError([error(f"unknown type reducer '{reducer}' (known: km, ekm, eiasc, exhaustive)", None,
+                                  did_you_mean(reducer, ("km", "ekm", "eiasc", "exhaustive")))])
+    target = _pick(document, name)
+    options = dict(reducer=reducer, fou_scale=fou_scale, resolution=resolution, sampling=sampling, clamp=clamp)
+    if target.kind == "system":
+        return SystemEvaluator(document, target, kind, **options)
+    return ControllerEvaluator(target, kind, **options)
+
+
+def _pick(document: Document, name: str | None):
+    visible = document.visible_names()
+    if name is not None:
+        found = document.find(name)
+        if found is None:
+            raise CompileError([error(f"no controller or system '{name}' in {document.path} (known: "
+                                      f"{', '.join(visible)})", None, did_you_mean(name, visible))])
+        return found
+    if len(document.systems) == 1:
+        return document.systems[0]
+    if not document.systems and len(document.controllers) == 1:
+        return document.controllers[0]
+    raise CompileError([error(f"{document.path} defines several controllers or systems: name one "
+                              f"(known: {', '.join(visible) or 'none'})")])
+
+
+__all__ = ["ControllerEvaluator", "Evaluator", "Explanation", "OutputTrace", "SystemEvaluator", "compile"]

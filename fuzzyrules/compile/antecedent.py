@@ -1,0 +1,122 @@
+"""Rule antecedents -> firing strengths (T1) or firing intervals (IT2, eq. 3), batch-first.
+
+Every distinct `variable is [hedges] term` of a controller is a *literal*: one column of a literal
+matrix L of shape (N, n_literals + 1) whose last column is all ones. A rule that is a plain
+conjunction (the common case, and every table cell) is a row of literal indices padded with the
+ones column, so all such rules fire in one gather-and-reduce: w = T_k L[:, idx[r, k]]. Rules with
+`or` or a negated sub-expression are evaluated by walking their expression.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges, reduce_norm
+from fuzzyrules.model.rules import AndExpr, NotExpr, OrExpr, Proposition, Rule
+
+Literal_ = tuple[str, tuple[str, ...], str]  # (variable, hedges, term)
+
+
+def _conjuncts(expr) -> list[Proposition] | None:
+    """The propositions of a pure conjunction, or None if the expression has `or` / `not (...)`."""
+    if isinstance(expr, Proposition):
+        return [expr]
+    if isinstance(expr, AndExpr):
+        parts = [_conjuncts(e) for e in expr.operands]
+        return None if any(p is None for p in parts) else [p for ps in parts for p in ps]
+    return None
+
+
+def _literal(p: Proposition) -> Literal_:
+    return (p.variable.name, p.hedges, p.term.name)
+
+
+@dataclass(frozen=True)
+class Antecedents:
+    """The compiled antecedents of a controller's rules (input independent)."""
+
+    literals: tuple[Literal_, ...]
+    conjunction_rules: np.ndarray  # (R_c,) indices of rules that are pure conjunctions
+    conjunction_index: np.ndarray  # (R_c, K) literal indices, padded with len(literals) (the ones column)
+    general_rules: tuple[tuple[int, object], ...]  # (rule index, expression) evaluated by walking
+    weights: np.ndarray  # (R,)
+    t_norm: str
+    s_norm: str
+    n_rules: int
+
+    @classmethod
+    def build(cls, rules: tuple[Rule, ...], t_norm: str, s_norm: str) -> Antecedents:
+        """Collect the literals and split the rules into the fast and the general path."""
+        literals: dict[Literal_, int] = {}
+        conj, index, general = [], [], []
+        for r, rule in enumerate(rules):
+            for p in rule.propositions():
+                literals.setdefault(_literal(p), len(literals))
+            parts = _conjuncts(rule.antecedent)
+            if parts is None:
+                general.append((r, rule.antecedent))
+            else:
+                conj.append(r)
+                index.append([literals[_literal(p)] for p in parts])
+        width = max((len(i) for i in index), default=1)
+        pad = len(literals)
+        matrix = np.array([i + [pad] * (width - len(i)) for i in index], dtype=np.intp).reshape(len(index), width)
+        return cls(
+            literals=tuple(literals), conjunction_rules=np.array(conj, dtype=np.intp), conjunction_index=matrix,
+            general_rules=tuple(general), weights=np.array([r.weight for r in rules], dtype=float),
+            t_norm=t_norm, s_norm=s_norm, n_rules=len(rules),
+        )
+
+    def literal_matrix(self, memberships: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]], n: int):
+        """(N, n_literals + 1) lower and upper literal matrices from term memberships (N,) per (var, term)."""
+        lower = np.empty((n, len(self.literals) + 1))
+        upper = np.empty_like(lower)
+        lower[:, -1] = upper[:, -1] = 1.0
+        for j, (var, hedges, term) in enumerate(self.literals):
+            lo, hi = memberships[(var, term)]
+            if hedges:
+                lo, hi = apply_hedges(hedges, lo, hi)
+            lower[:, j], upper[:, j] = lo, hi
+        return lower, upper
+
+    def fire(self, lower: np.ndarray, upper: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """Firing intervals (N, R): w_lo = T_k mu_lo, w_hi = T_k mu_hi (eq. 3), times the rule weights.
+
+        With `upper` None (T1) both returned arrays are the same object.
+        """
+        n = lower.shape[0]
+        w_lo = np.empty((n, self.n_rules))
+        w_hi = w_lo if upper is None else np.empty((n, self.n_rules))
+        if len(self.conjunction_rules):
+            idx = self.conjunction_index
+            w_lo[:, self.conjunction_rules] = reduce_norm(T_NORMS, self.t_norm, lower[:, idx], axis=2)
+            if upper is not None:
+                w_hi[:, self.conjunction_rules] = reduce_norm(T_NORMS, self.t_norm, upper[:, idx], axis=2)
+        literal_of = {lit: j for j, lit in enumerate(self.literals)}
+        for r, expr in self.general_rules:
+            lo, hi = self._walk(expr, lower, upper if upper is not None else lower, literal_of)
+            w_lo[:, r] = lo
+            if upper is not None:
+                w_hi[:, r] = hi
+        if np.any(self.weights != 1.0):
+            w_lo *= self.weights
+            if upper is not None:
+                w_hi *= self.weights
+        return w_lo, w_hi
+
+    def _walk(self, expr, lower, upper, literal_of):
+        if isinstance(expr, Proposition):
+            j = literal_of[_literal(expr)]
+            return lower[:, j], upper[:, j]
+        if isinstance(expr, NotExpr):
+            lo, hi = self._walk(expr.operand, lower, upper, literal_of)
+            return 1.0 - hi, 1.0 - lo
+        norm, name = (T_NORMS, self.t_norm) if isinstance(expr, AndExpr) else (S_NORMS, self.s_norm)
+        assert isinstance(expr, AndExpr | OrExpr)
+        parts = [self._walk(e, lower, upper, literal_of) for e in expr.operands]
+        lo, hi = parts[0]
+        for p_lo, p_hi in parts[1:]:
+            lo, hi = norm[name](lo, p_lo), norm[name](hi, p_hi)
+        return lo, hi

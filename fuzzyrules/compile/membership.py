@@ -1,0 +1,601 @@
+"""Vectorised Type-1 membership-function kernels.
+
+Every kernel is a pure function ``kernel(x, *params) -> ndarray``: ``x`` is array-like of any shape
+(converted to float64) and the result always has ``x``'s shape (a 0-d array for a 0-d/scalar input).
+Values lie in ``[0, height]`` (``constant`` broadcasts its value instead). There are no Python loops
+over ``x``, and no kernel ever emits a numpy warning: overflow to ``inf`` inside an exponential or a
+power is the mathematically right limit, so each kernel runs under
+``np.errstate(over="ignore", under="ignore")``; every other hazard (0/0, 0*inf, division by a zero
+width) is avoided by construction, so ``invalid``/``divide`` stay at the caller's setting.
+
+Parameters
+    All parameters must be finite floats; ``height`` must be ``>= 0``; orderings such as
+    ``a <= b <= c`` must hold; widths (``sigma``, ``width``) must be ``>= 0`` and ``bell``'s ``slope``
+    ``> 0``. A violation raises ``ValueError`` (a caller bug: the model layer reports user errors).
+    Parameters whose *differences* overflow float64 (e.g. ``a=-1e308, c=1e308``) are not supported.
+
+Special inputs (the same for every kernel)
+    * ``nan`` -> ``nan``.
+    * ``+inf`` / ``-inf`` -> the limit of the function at that infinity: 0 for ``triangle``,
+      ``trapezoid``, ``gaussian``, ``gaussian2`` (non-degenerate sides), ``bell``, ``pishape`` and
+      ``rectangle``; the asymptote for ``sigmoid`` (``height`` or 0), ``zshape`` (``height`` at -inf)
+      and ``sshape`` (``height`` at +inf). A shoulder (``a == b``) is a shoulder *at the point* ``a``:
+      ``triangle(-inf, a=0, b=0, c=1)`` is 0. Write ``trapezoid(a=lo, b=lo, ...)`` with the universe
+      bound ``lo`` for a shoulder covering the whole left side.
+
+Degenerate shapes (never nan, never a warning)
+    * ``triangle``/``trapezoid``: ``a == b`` is a left shoulder (``mu(a) = height``), ``b == c``
+      (triangle) or ``c == d`` (trapezoid) a right shoulder (``mu(c) = height`` / ``mu(d) = height``);
+      all vertices equal is a spike: ``height`` at that point, 0 elsewhere.
+    * ``gaussian`` with ``sigma == 0`` and ``bell`` with ``width == 0``: ``height`` at the centre, 0
+      elsewhere. In ``gaussian2`` a zero sigma makes that side a step (0 beyond the mean, the mean
+      itself included in the core). ``gaussian2`` with ``mean1 > mean2`` and both sigmas zero is
+      identically zero and rejected.
+    * ``sigmoid`` with ``slope == 0``: ``height / 2`` everywhere.
+    * ``sshape`` with ``a == b``: a step up, ``mu(x) = height`` for ``x >= a``. ``zshape`` with
+      ``a == b``: a step down, ``mu(x) = height`` for ``x <= a``. (MATLAB's ``zmf`` gives 0 at the
+      step point itself; closing both steps like the triangle's shoulders makes ``pishape`` with
+      ``b == c == d`` or ``a == b == c == d`` reach ``height`` at its peak.)
+    * ``rectangle`` with ``a == b``: a spike.
+
+Besides the kernels the module offers ``KERNELS`` (kernels by the model's ``kind`` names),
+``PARAMETERS`` (each kind's parameter names), and the exact, sampling-free ``peak`` and ``support``
+used by static checks.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import math
+from collections.abc import Callable, Mapping
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+__all__ = [
+    "EMPTY_SUPPORT",
+    "KERNELS",
+    "PARAMETERS",
+    "bell",
+    "constant",
+    "gaussian",
+    "gaussian2",
+    "peak",
+    "pishape",
+    "rectangle",
+    "sigmoid",
+    "sshape",
+    "support",
+    "trapezoid",
+    "triangle",
+    "zshape",
+]
+
+#: The hull of an empty set, returned by `support` for a shape that is 0 everywhere (``height == 0``,
+#: ``constant`` with ``value <= 0``). ``lo > hi``, so ``lo <= x <= hi`` never holds, and the
+#: ``min``/``max`` of several supports ignores it.
+EMPTY_SUPPORT: tuple[float, float] = (math.inf, -math.inf)
+
+
+# --------------------------------------------------------------------------------------------------
+# Parameter checks and shared building blocks
+# --------------------------------------------------------------------------------------------------
+
+
+def _check(kind: str, order: tuple[str, ...] = (), nonneg: tuple[str, ...] = (), **params: float) -> list:
+    """Validate one kernel's parameters; return them as floats, in keyword order.
+
+    `order` names parameters that must be non-decreasing; `nonneg` names parameters that must be >= 0
+    (``height`` is always among them when present).
+    """
+    values = {}
+    for name, value in params.items():
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"{kind}: parameter {name}={v} must be finite")
+        values[name] = v
+    for name in (*nonneg, "height"):
+        if name in values and values[name] < 0:
+            raise ValueError(f"{kind}: parameter {name}={values[name]} must be >= 0")
+    chain = [values[n] for n in order]
+    if any(lo > hi for lo, hi in zip(chain, chain[1:])):
+        shown = ", ".join(f"{n}={values[n]}" for n in order)
+        raise ValueError(f"{kind}: needs {' <= '.join(order)}, got {shown}")
+    return list(values.values())
+
+
+def _kernel(fn: Callable[..., np.ndarray]) -> Callable[..., np.ndarray]:
+    """Run a kernel with overflow/underflow silenced (whatever the caller's ``np.seterr``).
+
+    In these formulas both round to the correct limits: ``exp(-z)`` or ``|z|^p`` overflowing to inf
+    makes ``1 / (1 + inf)`` exactly 0, a tiny value underflowing to 0 is 0. Division-by-zero and
+    invalid operations are not silenced: the formulas avoid them by construction.
+    """
+
+    @functools.wraps(fn)
+    def run(*args: object, **kwargs: object) -> np.ndarray:
+        with np.errstate(over="ignore", under="ignore"):
+            return fn(*args, **kwargs)
+
+    return run
+
+
+def _as_x(x: ArrayLike) -> np.ndarray:
+    return np.asarray(x, dtype=np.float64)
+
+
+def _finish(x: np.ndarray, mu: np.ndarray, height: float) -> np.ndarray:
+    """Scale by `height`, put nan back where `x` is nan, and return an array of `x`'s shape.
+
+    ``+ 0.0`` turns any ``-0.0`` into ``0.0``.
+    """
+    return np.where(np.isnan(x), np.nan, mu * height + 0.0)
+
+
+def _rise(x: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """The linear ramp 0 -> 1 over [lo, hi]; for ``lo == hi`` the closed step ``x >= lo``.
+
+    ``clip((x - lo) / (hi - lo), 0, 1)``
+    """
+    if lo == hi:
+        return (x >= lo).astype(np.float64)
+    return np.clip((x - lo) / (hi - lo), 0.0, 1.0)
+
+
+def _fall(x: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """The linear ramp 1 -> 0 over [lo, hi]; for ``lo == hi`` the closed step ``x <= hi``.
+
+    ``clip((hi - x) / (hi - lo), 0, 1)``
+    """
+    if lo == hi:
+        return (x <= hi).astype(np.float64)
+    return np.clip((hi - x) / (hi - lo), 0.0, 1.0)
+
+
+def _gauss(x: np.ndarray, mean: float, sigma: float) -> np.ndarray:
+    """Unit-height gaussian; ``sigma == 0`` is 1 at `mean` and 0 elsewhere."""
+    if sigma == 0.0:
+        return (x == mean).astype(np.float64)
+    z = (x - mean) / sigma
+    return np.exp(-0.5 * (z * z))
+
+
+def _spline(u: np.ndarray) -> np.ndarray:
+    """The quadratic S-spline on u in [0, 1] (MATLAB smf in normalised form).
+
+    ``2 u^2`` for ``u <= 1/2``, ``1 - 2 (1 - u)^2`` above; S(0) = 0, S(1/2) = 1/2, S(1) = 1, so a 0/1
+    step passes through unchanged.
+    """
+    return np.where(u <= 0.5, 2.0 * u * u, 1.0 - 2.0 * (1.0 - u) ** 2)
+
+
+# --------------------------------------------------------------------------------------------------
+# Kernels
+# --------------------------------------------------------------------------------------------------
+
+
+@_kernel
+def triangle(x: ArrayLike, a: float, b: float, c: float, height: float = 1.0) -> np.ndarray:
+    """Triangle with feet `a`, `c` and apex `b`.
+
+    Equation:
+        mu(x) = height * max(0, min((x - a) / (b - a), (c - x) / (c - b)))
+
+        with ``a == b`` read as the closed step ``x >= a`` (left shoulder: mu(a) = height) and
+        ``b == c`` as ``x <= c`` (right shoulder); ``a == b == c`` is a spike, height at b only.
+
+    Args:
+        x: Points to evaluate, any shape.
+        a: Left foot.
+        b: Apex, ``a <= b <= c``.
+        c: Right foot.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`, in [0, height].
+    """
+    a, b, c, height = _check("triangle", ("a", "b", "c"), a=a, b=b, c=c, height=height)
+    x = _as_x(x)
+    return _finish(x, np.minimum(_rise(x, a, b), _fall(x, b, c)), height)
+
+
+@_kernel
+def trapezoid(x: ArrayLike, a: float, b: float, c: float, d: float, height: float = 1.0) -> np.ndarray:
+    """Trapezoid with feet `a`, `d` and core [`b`, `c`].
+
+    Equation:
+        mu(x) = height * clip(min((x - a) / (b - a), (d - x) / (d - c)), 0, 1)
+
+        with ``a == b`` read as the closed step ``x >= a`` and ``c == d`` as ``x <= d`` (shoulders).
+
+    Args:
+        x: Points to evaluate, any shape.
+        a: Left foot.
+        b: Core start.
+        c: Core end.
+        d: Right foot, ``a <= b <= c <= d``.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`; equal to `height` on [b, c].
+    """
+    a, b, c, d, height = _check("trapezoid", ("a", "b", "c", "d"), a=a, b=b, c=c, d=d, height=height)
+    x = _as_x(x)
+    return _finish(x, np.minimum(_rise(x, a, b), _fall(x, c, d)), height)
+
+
+@_kernel
+def gaussian(x: ArrayLike, mean: float, sigma: float, height: float = 1.0) -> np.ndarray:
+    """Gaussian bell.
+
+    Equation:
+        mu(x) = height * exp(-(x - mean)^2 / (2 sigma^2))
+
+        For ``sigma == 0``: height at ``x == mean``, 0 elsewhere.
+
+    Args:
+        x: Points to evaluate, any shape.
+        mean: Centre.
+        sigma: Standard deviation, >= 0.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    mean, sigma, height = _check("gaussian", nonneg=("sigma",), mean=mean, sigma=sigma, height=height)
+    x = _as_x(x)
+    return _finish(x, _gauss(x, mean, sigma), height)
+
+
+@_kernel
+def gaussian2(
+    x: ArrayLike, mean1: float, sigma1: float, mean2: float, sigma2: float, height: float = 1.0
+) -> np.ndarray:
+    """Two-sided gaussian (MATLAB ``gauss2mf``).
+
+    Equation:
+        mu(x) = height * L(x) * R(x), where
+        L(x) = exp(-(x - mean1)^2 / (2 sigma1^2)) for x < mean1, else 1
+        R(x) = exp(-(x - mean2)^2 / (2 sigma2^2)) for x > mean2, else 1
+
+        For ``mean1 <= mean2`` this is the sigma1 gaussian left of mean1, `height` on
+        [mean1, mean2] and the sigma2 gaussian right of mean2. For ``mean1 > mean2`` both factors act
+        on [mean2, mean1], as in MATLAB: the maximum,
+        ``exp(-(mean1 - mean2)^2 / (2 (sigma1^2 + sigma2^2)))`` times height, is below `height`,
+        reached at ``(mean1 sigma2^2 + mean2 sigma1^2) / (sigma1^2 + sigma2^2)``. A zero sigma turns
+        its side into a step (0 strictly beyond the mean).
+
+    Args:
+        x: Points to evaluate, any shape.
+        mean1: Where the left flank ends.
+        sigma1: Left flank's standard deviation, >= 0.
+        mean2: Where the right flank starts.
+        sigma2: Right flank's standard deviation, >= 0.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    mean1, sigma1, mean2, sigma2, height = _check_gaussian2(mean1, sigma1, mean2, sigma2, height)
+    x = _as_x(x)
+    left = _gauss(np.minimum(x, mean1), mean1, sigma1)
+    right = _gauss(np.maximum(x, mean2), mean2, sigma2)
+    return _finish(x, left * right, height)
+
+
+def _check_gaussian2(mean1: float, sigma1: float, mean2: float, sigma2: float, height: float) -> list:
+    names = {"mean1": mean1, "sigma1": sigma1, "mean2": mean2, "sigma2": sigma2, "height": height}
+    p = _check("gaussian2", nonneg=("sigma1", "sigma2"), **names)
+    if p[0] > p[2] and p[1] == 0.0 and p[3] == 0.0:
+        raise ValueError("gaussian2: mean1 > mean2 with sigma1 == sigma2 == 0 is zero everywhere")
+    return p
+
+
+@_kernel
+def bell(x: ArrayLike, center: float, width: float, slope: float, height: float = 1.0) -> np.ndarray:
+    """Generalised bell (MATLAB ``gbellmf``).
+
+    Equation:
+        mu(x) = height / (1 + |(x - center) / width|^(2 slope))
+
+        For ``width == 0``: height at ``x == center``, 0 elsewhere.
+
+    Args:
+        x: Points to evaluate, any shape.
+        center: Centre.
+        width: Half-width at half height (mu(center +- width) = height / 2), >= 0.
+        slope: Steepness of the flanks, > 0.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    center, width, slope, height = _check(
+        "bell", nonneg=("width",), center=center, width=width, slope=slope, height=height
+    )
+    if slope <= 0.0:
+        raise ValueError(f"bell: parameter slope={slope} must be > 0")
+    x = _as_x(x)
+    if width == 0.0:
+        return _finish(x, (x == center).astype(np.float64), height)
+    mu = 1.0 / (1.0 + np.abs((x - center) / width) ** (2.0 * slope))
+    return _finish(x, mu, height)
+
+
+@_kernel
+def sigmoid(x: ArrayLike, slope: float, inflection: float, height: float = 1.0) -> np.ndarray:
+    """Logistic sigmoid.
+
+    Equation:
+        mu(x) = height / (1 + exp(-slope (x - inflection)))
+
+        Overflow-safe: a huge ``|slope (x - inflection)|`` gives exactly 0 or height.
+        For ``slope == 0``: height / 2 everywhere.
+
+    Args:
+        x: Points to evaluate, any shape.
+        slope: Steepness; > 0 rises to the right, < 0 falls.
+        inflection: Where mu = height / 2.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    slope, inflection, height = _check("sigmoid", slope=slope, inflection=inflection, height=height)
+    x = _as_x(x)
+    if slope == 0.0:  # also avoids 0 * inf at x = +-inf
+        return _finish(x, np.full_like(x, 0.5), height)
+    # exp overflows to inf exactly where mu underflows to 0 (see `_kernel`)
+    mu = 1.0 / (1.0 + np.exp(-slope * (x - inflection)))
+    return _finish(x, mu, height)
+
+
+@_kernel
+def zshape(x: ArrayLike, a: float, b: float, height: float = 1.0) -> np.ndarray:
+    """Z-shaped spline (MATLAB ``zmf``): `height` up to `a`, 0 from `b` on.
+
+    Equation:
+        with u = (b - x) / (b - a) clipped to [0, 1]:
+        mu(x) = height * 2 u^2            for u <= 1/2   (x >= (a + b) / 2)
+        mu(x) = height * (1 - 2 (1 - u)^2) for u >  1/2
+
+        For ``a == b``: the step ``height`` for ``x <= a``, 0 for ``x > a``.
+
+    Args:
+        x: Points to evaluate, any shape.
+        a: End of the top, ``a <= b``.
+        b: Start of the zero part.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    a, b, height = _check("zshape", ("a", "b"), a=a, b=b, height=height)
+    x = _as_x(x)
+    return _finish(x, _spline(_fall(x, a, b)), height)
+
+
+@_kernel
+def sshape(x: ArrayLike, a: float, b: float, height: float = 1.0) -> np.ndarray:
+    """S-shaped spline (MATLAB ``smf``): 0 up to `a`, `height` from `b` on.
+
+    Equation:
+        with t = (x - a) / (b - a) clipped to [0, 1]:
+        mu(x) = height * 2 t^2            for t <= 1/2   (x <= (a + b) / 2)
+        mu(x) = height * (1 - 2 (1 - t)^2) for t >  1/2
+
+        For ``a == b``: the step ``height`` for ``x >= a``, 0 for ``x < a``.
+
+    Args:
+        x: Points to evaluate, any shape.
+        a: End of the zero part, ``a <= b``.
+        b: Start of the top.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    a, b, height = _check("sshape", ("a", "b"), a=a, b=b, height=height)
+    x = _as_x(x)
+    return _finish(x, _spline(_rise(x, a, b)), height)
+
+
+@_kernel
+def pishape(x: ArrayLike, a: float, b: float, c: float, d: float, height: float = 1.0) -> np.ndarray:
+    """Pi-shaped spline (MATLAB ``pimf``): an S-spline up over [a, b], a Z-spline down over [c, d].
+
+    Equation:
+        mu(x) = height * smf(x; a, b) * zmf(x; c, d)
+
+        (see `sshape` and `zshape`); `height` on [b, c].
+
+    Args:
+        x: Points to evaluate, any shape.
+        a: Left foot.
+        b: Core start.
+        c: Core end.
+        d: Right foot, ``a <= b <= c <= d``.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    a, b, c, d, height = _check("pishape", ("a", "b", "c", "d"), a=a, b=b, c=c, d=d, height=height)
+    x = _as_x(x)
+    return _finish(x, _spline(_rise(x, a, b)) * _spline(_fall(x, c, d)), height)
+
+
+@_kernel
+def rectangle(x: ArrayLike, a: float, b: float, height: float = 1.0) -> np.ndarray:
+    """Rectangle (crisp interval).
+
+    Equation:
+        mu(x) = height if a <= x <= b else 0
+
+    Args:
+        x: Points to evaluate, any shape.
+        a: Start, ``a <= b`` (``a == b`` is a spike).
+        b: End.
+        height: Scale factor, >= 0.
+
+    Returns:
+        mu(x), same shape as `x`.
+    """
+    a, b, height = _check("rectangle", ("a", "b"), a=a, b=b, height=height)
+    x = _as_x(x)
+    return _finish(x, ((x >= a) & (x <= b)).astype(np.float64), height)
+
+
+@_kernel
+def constant(x: ArrayLike, value: float) -> np.ndarray:
+    """Constant output term: `value` broadcast to `x`'s shape (not clipped; nan where `x` is nan).
+
+    Equation:
+        mu(x) = value
+
+    Args:
+        x: Points to evaluate, any shape.
+        value: Any finite number.
+
+    Returns:
+        An array of `x`'s shape filled with `value`.
+    """
+    (value,) = _check("constant", value=value)
+    x = _as_x(x)
+    return _finish(x, np.ones_like(x), value)
+
+
+# --------------------------------------------------------------------------------------------------
+# Registry, peak and support
+# --------------------------------------------------------------------------------------------------
+
+#: Kernels by the model's ``kind`` names.
+KERNELS: dict[str, Callable[..., np.ndarray]] = {
+    "triangle": triangle,
+    "trapezoid": trapezoid,
+    "gaussian": gaussian,
+    "gaussian2": gaussian2,
+    "bell": bell,
+    "sigmoid": sigmoid,
+    "zshape": zshape,
+    "sshape": sshape,
+    "pishape": pishape,
+    "rectangle": rectangle,
+    "constant": constant,
+}
+
+#: Each kind's parameter names, in signature order (after ``x``); ``height`` is optional (default 1).
+PARAMETERS: dict[str, tuple[str, ...]] = {
+    kind: tuple(inspect.signature(fn).parameters)[1:] for kind, fn in KERNELS.items()
+}
+
+
+def _bind(kind: str, params: Mapping[str, float]) -> dict[str, float]:
+    """Check `params` against `kind`'s signature and validate them like the kernel does."""
+    if kind not in KERNELS:
+        raise ValueError(f"unknown membership kind {kind!r}; known: {', '.join(KERNELS)}")
+    names = PARAMETERS[kind]
+    unknown = set(params) - set(names)
+    if unknown:
+        raise ValueError(f"{kind}: unknown parameter(s) {', '.join(sorted(unknown))}")
+    missing = [n for n in names if n != "height" and n not in params]
+    if missing:
+        raise ValueError(f"{kind}: missing parameter(s) {', '.join(missing)}")
+    p = {n: float(params[n]) for n in names if n in params}
+    if "height" in names:
+        p.setdefault("height", 1.0)
+    KERNELS[kind](np.zeros(0), **p)  # the kernel's own validation, on an empty array
+    return p
+
+
+def peak(kind: str, params: Mapping[str, float]) -> float:
+    """The x where the shape reaches its maximum (exact, no sampling).
+
+    triangle ``b``; trapezoid and pishape ``(b + c) / 2``; rectangle ``(a + b) / 2``; gaussian
+    ``mean``; bell ``center``; gaussian2 ``(mean1 + mean2) / 2`` if ``mean1 <= mean2``, else the
+    maximiser of the product, ``(mean1 sigma2^2 + mean2 sigma1^2) / (sigma1^2 + sigma2^2)``; sigmoid
+    ``+inf`` for ``slope > 0``, ``-inf`` for ``slope < 0`` and nan for ``slope == 0`` (flat);
+    zshape ``-inf``; sshape ``+inf``; constant nan (no distinguished point). The kernel evaluated at
+    a finite peak (or at an infinite one) gives its maximum; that is `height` except for gaussian2
+    with ``mean1 > mean2``.
+
+    Args:
+        kind: A key of `KERNELS`.
+        params: The kernel's parameters by name (``height`` optional).
+
+    Raises:
+        ValueError: Unknown kind, unknown/missing parameters, or parameters the kernel rejects.
+    """
+    p = _bind(kind, params)
+    if kind == "triangle":
+        return p["b"]
+    if kind in ("trapezoid", "pishape"):
+        return (p["b"] + p["c"]) / 2.0
+    if kind == "rectangle":
+        return (p["a"] + p["b"]) / 2.0
+    if kind == "gaussian":
+        return p["mean"]
+    if kind == "bell":
+        return p["center"]
+    if kind == "gaussian2":
+        m1, s1, m2, s2 = p["mean1"], p["sigma1"], p["mean2"], p["sigma2"]
+        if m1 <= m2:
+            return (m1 + m2) / 2.0
+        if s1 == 0.0:  # the left side is a step at m1: exactly m1, no rounding off the step
+            return m1
+        if s2 == 0.0:
+            return m2
+        # = (m1 s2^2 + m2 s1^2) / (s1^2 + s2^2), written so that tiny or huge sigmas cannot
+        # underflow to 0 / 0.
+        return m2 + (m1 - m2) * (s2 / math.hypot(s1, s2)) ** 2
+    if kind == "sigmoid":
+        return math.inf if p["slope"] > 0 else -math.inf if p["slope"] < 0 else math.nan
+    if kind == "zshape":
+        return -math.inf
+    if kind == "sshape":
+        return math.inf
+    return math.nan  # constant
+
+
+def support(kind: str, params: Mapping[str, float]) -> tuple[float, float]:
+    """The closed hull ``(lo, hi)`` of ``{x : mu(x) > 0}`` (exact, no sampling).
+
+    triangle ``(a, c)`` (a spike gives ``(b, b)``); trapezoid and pishape ``(a, d)``; rectangle
+    ``(a, b)``; zshape ``(-inf, b)``; sshape ``(a, inf)``; gaussian and bell ``(-inf, inf)``, or
+    ``(mean, mean)`` / ``(center, center)`` for zero sigma / width; gaussian2 ``(-inf, inf)`` with a
+    zero-sigma side closed at its mean (``lo = mean1`` if ``sigma1 == 0``, ``hi = mean2`` if
+    ``sigma2 == 0``); sigmoid ``(-inf, inf)``; constant ``(-inf, inf)`` if ``value > 0``.
+    A shape that is 0 everywhere (``height == 0``, or constant with ``value <= 0``) gives
+    `EMPTY_SUPPORT` ``(inf, -inf)``.
+
+    Args:
+        kind: A key of `KERNELS`.
+        params: The kernel's parameters by name (``height`` optional).
+
+    Raises:
+        ValueError: Unknown kind, unknown/missing parameters, or parameters the kernel rejects.
+    """
+    p = _bind(kind, params)
+    if p.get("height", 1.0) == 0.0 or (kind == "constant" and p["value"] <= 0.0):
+        return EMPTY_SUPPORT
+    inf = math.inf
+    if kind == "triangle":
+        return (p["a"], p["c"])
+    if kind in ("trapezoid", "pishape"):
+        return (p["a"], p["d"])
+    if kind == "rectangle":
+        return (p["a"], p["b"])
+    if kind == "zshape":
+        return (-inf, p["b"])
+    if kind == "sshape":
+        return (p["a"], inf)
+    if kind == "gaussian":
+        return (-inf, inf) if p["sigma"] > 0 else (p["mean"], p["mean"])
+    if kind == "bell":
+        return (-inf, inf) if p["width"] > 0 else (p["center"], p["center"])
+    if kind == "gaussian2":
+        lo = -inf if p["sigma1"] > 0 else p["mean1"]
+        hi = inf if p["sigma2"] > 0 else p["mean2"]
+        return (lo, hi)
+    return (-inf, inf)  # sigmoid, constant with value > 0

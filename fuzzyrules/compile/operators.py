@@ -1,0 +1,81 @@
+"""T-norms, s-norms and hedges as vectorised numpy functions.
+
+Every binary operator takes two broadcastable arrays of membership degrees in [0, 1].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+Binary = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+def _safe_div(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(den == 0, 0.0, num / np.where(den == 0, 1.0, den))
+
+
+T_NORMS: dict[str, Binary] = {
+    "min": np.minimum,
+    "product": np.multiply,
+    "lukasiewicz": lambda a, b: np.maximum(0.0, a + b - 1.0),  # bounded difference
+    "drastic": lambda a, b: np.where(a == 1.0, b, np.where(b == 1.0, a, 0.0)),
+    "einstein": lambda a, b: _safe_div(a * b, 2.0 - (a + b - a * b)),
+    "hamacher": lambda a, b: _safe_div(a * b, a + b - a * b),
+    "nilpotent": lambda a, b: np.where(a + b > 1.0, np.minimum(a, b), 0.0),
+}
+"""Name -> t-norm T(a, b)."""
+
+S_NORMS: dict[str, Binary] = {
+    "max": np.maximum,
+    "probor": lambda a, b: a + b - a * b,  # algebraic sum
+    "bounded": lambda a, b: np.minimum(1.0, a + b),
+    "drastic": lambda a, b: np.where(a == 0.0, b, np.where(b == 0.0, a, 1.0)),
+    "einstein": lambda a, b: (a + b) / (1.0 + a * b),
+    "hamacher": lambda a, b: np.where(a * b == 1.0, 1.0, _safe_div(a + b - 2.0 * a * b, 1.0 - a * b)),
+    "nilpotent": lambda a, b: np.where(a + b < 1.0, np.maximum(a, b), 1.0),
+    "sum": np.add,  # unbounded sum (an aggregation, not an s-norm)
+}
+"""Name -> s-norm S(a, b)."""
+
+
+def _extremely(mu: np.ndarray) -> np.ndarray:
+    return np.where(mu <= 0.5, 2.0 * mu * mu, 1.0 - 2.0 * (1.0 - mu) ** 2)
+
+
+def _seldom(mu: np.ndarray) -> np.ndarray:
+    return np.where(mu <= 0.5, np.sqrt(mu / 2.0), 1.0 - np.sqrt((1.0 - mu) / 2.0))
+
+
+HEDGES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+    "not": lambda mu: 1.0 - mu,
+    "very": lambda mu: mu * mu,
+    "somewhat": np.sqrt,
+    "extremely": _extremely,
+    "seldom": _seldom,
+}
+"""Name -> hedge h(mu); all but `not` are increasing, so they map IT2 bounds to bounds."""
+
+
+def reduce_norm(norm: dict[str, Binary], name: str, values: np.ndarray, axis: int) -> np.ndarray:
+    """Fold a t-norm or s-norm over one axis (min/max/product/sum use numpy's reductions)."""
+    fast = {"min": np.min, "max": np.max, "product": np.prod, "sum": np.sum}
+    if name in fast and norm[name] in (np.minimum, np.maximum, np.multiply, np.add):
+        return fast[name](values, axis=axis)
+    values = np.moveaxis(values, axis, 0)
+    out = values[0]
+    for v in values[1:]:
+        out = norm[name](out, v)
+    return out
+
+
+def apply_hedges(hedges: tuple[str, ...], lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Apply hedges right to left to an IT2 membership interval (`not` swaps the bounds)."""
+    for h in reversed(hedges):
+        if h == "not":
+            lower, upper = 1.0 - upper, 1.0 - lower
+        else:
+            lower, upper = HEDGES[h](lower), HEDGES[h](upper)
+    return lower, upper

@@ -1,0 +1,100 @@
+"""A compiled hierarchical system: controller instances evaluated stage by stage, batched.
+
+Instances whose inputs are all known form a stage; within a stage, the instances of one controller
+definition are stacked along the batch axis and evaluated in a single call (the paper's eight
+per-sensor controllers cost one evaluation of 8 N rows, not eight of N).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from fuzzyrules.compile.controller import ControllerEvaluator, Explanation
+from fuzzyrules.compile.inputs import prepare_inputs
+from fuzzyrules.errors import CompileError, error
+from fuzzyrules.model.document import Document
+from fuzzyrules.model.system import Instance, Signal, System
+
+
+def _stages(system: System, outputs: Mapping[str, tuple[str, ...]]) -> list[list[Instance]]:
+    """Instances in dependency order, grouped into stages of mutually independent instances.
+
+    `outputs` gives each instance's output names.
+    """
+    pending = list(system.instances())
+    known = set(system.input_names)
+    stages = []
+    while pending:
+        ready = [i for i in pending if all(
+            not isinstance(w.source, Signal) or str(w.source) in known for w in i.wires)]
+        if not ready:
+            names = ", ".join(i.name.name for i in pending)
+            raise CompileError([error(f"system '{system.name}' has a wiring cycle among: {names}", system.span)])
+        stages.append(ready)
+        pending = [i for i in pending if i not in ready]
+        known |= {f"{i.name.name}.{port}" for i in ready for port in outputs[i.name.name]}
+    return stages
+
+
+class SystemEvaluator:
+    """Evaluates a system: `evaluate({input: array}) -> {system output: array}`."""
+
+    def __init__(self, document: Document, system: System, kind: str = "t1", **options) -> None:
+        self.system = system
+        self.name = system.name
+        self.kind = kind
+        self.inputs = system.input_names
+        self.outputs = system.output_names
+        self.universes = {v.name: (v.lo, v.hi) for v in system.inputs}
+        self.evaluators: dict[str, ControllerEvaluator] = {}
+        self.instances: dict[str, tuple[Instance, ControllerEvaluator]] = {}
+        for instance in system.instances():
+            definition = document.find(instance.controller.name)
+            if definition is None or definition.kind != "controller":
+                raise CompileError([error(f"'{instance.controller.name}' is not a controller", instance.controller.span)])
+            if definition.name not in self.evaluators:
+                self.evaluators[definition.name] = ControllerEvaluator(definition, kind, **options)
+            self.instances[instance.name.name] = (instance, self.evaluators[definition.name])
+        self.stages = _stages(system, {name: ev.outputs for name, (_, ev) in self.instances.items()})
+
+    def evaluate_signals(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
+        """Every signal: the system inputs and each `instance.output`, shaped like the inputs."""
+        values, shape, n = prepare_inputs(inputs, self.inputs, self.universes, True, self.name)
+        signals: dict[str, np.ndarray] = dict(values)
+        for stage in self.stages:
+            groups: dict[str, list[Instance]] = {}
+            for instance in stage:
+                groups.setdefault(instance.controller.name, []).append(instance)
+            for name, members in groups.items():
+                ev = self.evaluators[name]
+                stacked = {port: np.concatenate([self._feed(i, port, signals, n) for i in members])
+                           for port in ev.inputs}
+                out = ev.evaluate(stacked)
+                for g, instance in enumerate(members):
+                    for port, y in out.items():
+                        signals[f"{instance.name.name}.{port}"] = y[g * n:(g + 1) * n]
+        return {k: v.reshape(shape) for k, v in signals.items()}
+
+    @staticmethod
+    def _feed(instance: Instance, port: str, signals: dict[str, np.ndarray], n: int) -> np.ndarray:
+        source = instance.wire(port).source
+        return signals[str(source)] if isinstance(source, Signal) else np.full(n, float(source))
+
+    def evaluate(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
+        """The system outputs by name."""
+        signals = self.evaluate_signals(inputs)
+        return {o.name.name: signals[str(o.source)] for o in self.system.outputs}
+
+    def explain(self, point: Mapping[str, float]) -> dict[str, Explanation]:
+        """One explanation per instance, in evaluation order, for one input point."""
+        signals = self.evaluate_signals(point)
+        out = {}
+        for stage in self.stages:
+            for instance in stage:
+                ev = self.instances[instance.name.name][1]
+                feed = {p: float(np.ravel(self._feed(instance, p, {k: np.ravel(v) for k, v in signals.items()}, 1))[0])
+                        for p in ev.inputs}
+                out[instance.name.name] = ev.explain(feed)
+        return out

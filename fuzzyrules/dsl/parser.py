@@ -1,0 +1,78 @@
+"""Text -> lark tree, with syntax errors translated into located, friendly diagnostics."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from lark import Lark, Tree
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from fuzzyrules.dsl.syntax_examples import SYNTAX_EXAMPLES
+from fuzzyrules.errors import Diagnostic, DslSyntaxError, Span
+
+_TERMINAL_NAMES = {
+    "NAME": "a name", "NUMBER": "a number", "STRING": 'a quoted path', "UNIT_WORD": "a unit",
+    "SETTING_KEY": "a setting (and, or, implication, aggregation, defuzzify, reduce)",
+    "HEDGE": "a hedge", "TABLE_BODY": "the table body '{ ... }'", "PLUS_MINUS": "'+-'", "NEG": "'-'",
+    "LBRACE": "'{'", "RBRACE": "'}'", "LPAR": "'('", "RPAR": "')'", "LSQB": "'['", "RSQB": "']'",
+    "COMMA": "','", "COLON": "':'", "EQUAL": "'='", "SLASH": "'/'", "DOT": "'.'", "MINUS": "'-'",
+    "PLUS": "'+'", "STAR": "'*'", "__ANON_0": "'->'", "__ANON_1": "'..'", "__ANON_2": "'<-'", "$END": "end of file",
+}
+
+
+@lru_cache(maxsize=1)
+def parser() -> Lark:
+    """The cached LALR parser (positions propagated to every tree node)."""
+    return Lark.open_from_package(
+        "fuzzyrules.dsl", "grammar.lark", parser="lalr", propagate_positions=True, maybe_placeholders=True
+    )
+
+
+def _describe(name: str) -> str:
+    if name in _TERMINAL_NAMES:
+        return _TERMINAL_NAMES[name]
+    term = next((t for t in parser().terminals if t.name == name), None)
+    if term is not None and term.pattern.type == "str":
+        return f"'{term.pattern.value}'"
+    return name.lower()
+
+
+def _expected(e: UnexpectedInput) -> str:
+    expected = sorted({_describe(n) for n in (getattr(e, "expected", None) or getattr(e, "allowed", None) or ())})
+    if isinstance(e, UnexpectedCharacters):
+        found = f"character {e.char!r}"
+    elif isinstance(e, UnexpectedEOF) or getattr(getattr(e, "token", None), "type", "") == "$END":
+        found = "end of file"
+    else:
+        found = repr(str(e.token))
+    shown = ", ".join(expected[:8]) + (", ..." if len(expected) > 8 else "")
+    return f"unexpected {found}" + (f", expected {shown}" if shown else "")
+
+
+def _label(e: UnexpectedInput) -> str | None:
+    try:
+        return e.match_examples(parser().parse, SYNTAX_EXAMPLES, use_accepts=True)
+    except Exception:  # noqa: BLE001  a failing heuristic must never hide the real syntax error
+        return None
+
+
+def parse_text(text: str, path: str = "<text>") -> Tree:
+    """Parse `.rules` text into a lark tree; raises `DslSyntaxError` with one located diagnostic."""
+    try:
+        return parser().parse(text)
+    except UnexpectedInput as e:
+        line, column = _position(e, text)
+        width = len(str(e.token)) if isinstance(e, UnexpectedToken) and e.token.type != "$END" else 1
+        label = _label(e)
+        message = f"syntax error: {label}" if label else f"syntax error: {_expected(e)}"
+        hint = _expected(e) if label else None
+        span = Span.point(path, line, column, max(1, width))
+        raise DslSyntaxError([Diagnostic("error", message, span, hint, "syntax")], {path: text}) from None
+
+
+def _position(e: UnexpectedInput, text: str) -> tuple[int, int]:
+    line, column = getattr(e, "line", -1), getattr(e, "column", -1)
+    if line is None or line < 1:  # end of file: point just past the last character
+        lines = text.split("\n")
+        return len(lines), len(lines[-1]) + 1
+    return line, column

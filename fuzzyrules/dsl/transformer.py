@@ -1,0 +1,529 @@
+"""Lark tree -> model `Document`, keeping a source span on every node.
+
+Building never stops at the first problem: each one becomes a located diagnostic, and a node whose
+parameters are invalid is kept unvalidated (`model_construct`) so that later checks still see it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from lark import Token, Tree
+from pydantic import ValidationError
+
+from fuzzyrules.errors import Diagnostic, Span, error
+from fuzzyrules.model import controller as mc
+from fuzzyrules.model import terms as mt
+from fuzzyrules.model.base import Ref
+from fuzzyrules.model.controller import Controller, DefaultValue, NoFireDefault, NoFireError, Settings
+from fuzzyrules.model.document import Document, Use
+from fuzzyrules.model.rules import AndExpr, Assignment, NotExpr, OrExpr, Proposition, Rule, RulesBlock, RuleTable, TableRow
+from fuzzyrules.model.system import Instance, Layer, Signal, System, SystemOutput, Wire
+from fuzzyrules.model.variables import Variable
+from fuzzyrules.suggest import did_you_mean
+
+CONSTANTS = {"pi": math.pi, "e": math.e, "inf": math.inf}
+
+
+@dataclass(frozen=True)
+class _Symbol:
+    """A bare name met where a number is expected (a setting value such as `midpoint`)."""
+
+    name: str
+    span: Span
+
+
+class _Build:
+    """One pass over the tree of one file; collects diagnostics in `self.diagnostics`."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.diagnostics: list[Diagnostic] = []
+
+    # ------------------------------------------------------------ spans and small helpers
+    def span(self, node: Tree | Token) -> Span | None:
+        if isinstance(node, Token):
+            if node.line is None:
+                return None
+            return Span(self.path, node.line, node.column, node.end_line, node.end_column)
+        meta = node.meta
+        if getattr(meta, "empty", True):
+            return None
+        return Span(self.path, meta.line, meta.column, meta.end_line, meta.end_column)
+
+    def ref(self, token: Token) -> Ref:
+        return Ref(name=str(token), span=self.span(token))
+
+    def err(self, message: str, where: Tree | Token | Span | None, hint: str | None = None, code: str = "") -> None:
+        span = where if isinstance(where, Span) or where is None else self.span(where)
+        self.diagnostics.append(error(message, span, hint, code))
+
+    def make(self, cls: type, where: Tree | Token, **fields):
+        """Build a validated node; on failure report every validation message and keep it unvalidated."""
+        span = self.span(where)
+        try:
+            return cls(span=span, **fields)
+        except ValidationError as exc:
+            for problem in exc.errors():
+                message = str(problem["msg"]).removeprefix("Value error, ")
+                self.err(message, span, code="parameter")
+            return cls.model_construct(span=span, **fields)
+
+    # ------------------------------------------------------------ numbers
+    def value(self, node: Tree | Token) -> float | _Symbol:
+        """Evaluate a constant expression (numbers, pi, e, inf, + - * /, parentheses)."""
+        if isinstance(node, Token):
+            return float(node)
+        kind = node.data
+        if kind == "number":
+            return float(node.children[0])
+        if kind == "named_constant":
+            token = node.children[0]
+            if str(token) in CONSTANTS:
+                return CONSTANTS[str(token)]
+            return _Symbol(str(token), self.span(token))
+        args = [self.number(c) for c in node.children if not (isinstance(c, Token) and c.type == "PLUS_MINUS")]
+        if any(a is None for a in args):
+            return math.nan
+        if kind == "neg":
+            return -args[0]
+        if kind == "unary":  # unary plus
+            return args[0]
+        ops = {"add": lambda a, b: a + b, "sub": lambda a, b: a - b, "mul": lambda a, b: a * b}
+        if kind in ops:
+            return ops[kind](*args)
+        if kind == "div":
+            if args[1] == 0:
+                self.err("division by zero in a constant expression", node, code="number")
+                return math.nan
+            return args[0] / args[1]
+        return args[0]  # a parenthesised expression or a `?` rule with one child
+
+    def number(self, node: Tree | Token) -> float | None:
+        """A numeric value; a bare name is reported as an unknown constant."""
+        v = self.value(node)
+        if isinstance(v, _Symbol):
+            self.err(
+                f"unknown constant '{v.name}' (known: {', '.join(CONSTANTS)})",
+                v.span,
+                did_you_mean(v.name, CONSTANTS),
+                code="unknown-constant",
+            )
+            return None
+        if not math.isfinite(v) and v not in (math.inf, -math.inf):
+            return None
+        return v
+
+    def numbers(self, nodes) -> list[float] | None:
+        values = [self.number(n) for n in nodes]
+        return None if any(v is None for v in values) else values
+
+    # ------------------------------------------------------------ document
+    def document(self, tree: Tree, text: str) -> Document:
+        uses, controllers, systems = [], [], []
+        for item in tree.children:
+            if item.data == "use":
+                uses.append(Use(path=str(item.children[0])[1:-1], span=self.span(item)))
+            elif item.data == "controller":
+                controllers.append(self.controller(item))
+            else:
+                systems.append(self.system(item))
+        return Document(
+            path=self.path, source=text, uses=tuple(uses), controllers=tuple(controllers), systems=tuple(systems),
+            span=self.span(tree),
+        )
+
+    # ------------------------------------------------------------ controllers
+    def controller(self, tree: Tree) -> Controller:
+        name, *items = tree.children
+        settings: dict[str, object] = {}
+        seen: dict[str, Tree] = {}
+        no_fire = None
+        inputs, outputs, body = [], [], []
+        for item in items:
+            kind = item.data
+            if kind == "setting":
+                key = str(item.children[0])
+                if key in seen:
+                    self.err(f"setting '{key}' is given twice in controller '{name}'", item, code="duplicate")
+                seen[key] = item
+                settings.update(self.setting(item))
+            elif kind == "no_fire":
+                if no_fire is not None:
+                    self.err(f"'when no rule fires' is given twice in controller '{name}'", item, code="duplicate")
+                no_fire = self.no_fire(item)
+            elif kind == "input_decl":
+                inputs.extend(self.variables(item, "input"))
+            elif kind == "output_decl":
+                outputs.extend(self.variables(item, "output"))
+            elif kind == "rules_block":
+                rules = tuple(self.rule(r) for r in item.children)
+                body.append(RulesBlock(rules=rules, span=self.span(item)))
+            elif kind == "table":
+                body.append(self.table(item))
+        return Controller(
+            name=str(name), settings=self.make(Settings, tree, **settings), no_fire=no_fire or NoFireError(),
+            inputs=tuple(inputs), outputs=tuple(outputs), body=tuple(body), span=self.span(name),
+        )
+
+    def setting(self, tree: Tree) -> dict[str, object]:
+        key_token, value_token, args = tree.children
+        key, value = str(key_token), str(value_token)
+        field, allowed = {
+            "and": ("t_norm", mc.T_NORMS), "or": ("s_norm", mc.S_NORMS),
+            "implication": ("implication", mc.T_NORMS), "aggregation": ("aggregation", mc.S_NORMS),
+            "defuzzify": ("defuzzifier", mc.DEFUZZIFIERS), "reduce": ("reducer", mc.REDUCERS),
+        }[key]
+        what = {"and": "t-norm", "or": "s-norm", "implication": "implication", "aggregation": "aggregation",
+                "defuzzify": "defuzzifier", "reduce": "type reducer"}[key]
+        out: dict[str, object] = {}
+        if value not in allowed:
+            self.err(f"unknown {what} '{value}' (known: {', '.join(allowed)})", value_token,
+                     did_you_mean(value, allowed), code="unknown-setting")
+        else:
+            out[field] = value
+        if args is not None:
+            out.update(self.setting_args(key, value, args))
+        return out
+
+    def setting_args(self, key: str, value: str, tree: Tree) -> dict[str, object]:
+        out: dict[str, object] = {}
+        for arg in tree.children:
+            if arg is None:
+                continue
+            name, expr = arg.children
+            if key != "defuzzify" or value != "centroid" or str(name) not in ("resolution", "sampling"):
+                self.err(f"'{key} {value}' takes no option '{name}'", name,
+                         "only 'defuzzify centroid' has options: resolution: N, sampling: midpoint | inclusive",
+                         code="unknown-setting")
+                continue
+            v = self.value(expr)
+            if str(name) == "resolution":
+                if isinstance(v, _Symbol) or v != int(v) or v < 2:
+                    self.err("centroid resolution must be a whole number >= 2", expr, code="parameter")
+                else:
+                    out["resolution"] = int(v)
+            else:
+                if not isinstance(v, _Symbol) or v.name not in mc.SAMPLINGS:
+                    self.err(f"centroid sampling must be one of: {', '.join(mc.SAMPLINGS)}", expr, code="parameter")
+                else:
+                    out["sampling"] = v.name
+        return out
+
+    def no_fire(self, tree: Tree):
+        action = tree.children[0]
+        if action.data == "no_fire_error":
+            return NoFireError(span=self.span(tree))
+        values = []
+        for d in action.children:
+            v = self.number(d.children[1])
+            values.append(DefaultValue(variable=self.ref(d.children[0]), value=v if v is not None else 0.0,
+                                       span=self.span(d)))
+        return NoFireDefault(values=tuple(values), span=self.span(tree))
+
+    # ------------------------------------------------------------ variables and terms
+    def names(self, tree: Tree) -> list[Ref]:
+        out: list[Ref] = []
+        for item in tree.children:
+            if isinstance(item, Token):
+                out.append(self.ref(item))
+            else:
+                out.extend(self.name_range(item))
+        return out
+
+    def name_range(self, tree: Tree) -> list[Ref]:
+        """`ir0 .. ir7` -> ir0, ir1, ..., ir7 (same prefix, increasing integer suffix)."""
+        first, last = tree.children
+        m1, m2 = re.fullmatch(r"(.*?)(\d+)", str(first)), re.fullmatch(r"(.*?)(\d+)", str(last))
+        if not m1 or not m2 or m1[1] != m2[1] or int(m2[2]) < int(m1[2]):
+            self.err(f"bad name range '{first} .. {last}'", tree,
+                     "a range is written like 'ir0 .. ir7': the same prefix and increasing numbers", code="range")
+            return [self.ref(first)]
+        span = self.span(tree)
+        return [Ref(name=f"{m1[1]}{i}", span=span) for i in range(int(m1[2]), int(m2[2]) + 1)]
+
+    def variables(self, tree: Tree, role: str) -> list[Variable]:
+        names_tree, universe, unit, term_block = tree.children
+        bounds = self.numbers(universe.children) or [0.0, 1.0]
+        lo, hi = bounds
+        unit_text = "/".join(str(t) for t in unit.children) if unit is not None else None
+        terms = tuple(self.term(t) for t in term_block.children) if term_block is not None else ()
+        out = []
+        for ref in self.names(names_tree):
+            var = self.make(Variable, tree, name=ref.name, role=role, lo=lo, hi=hi, unit=unit_text, terms=terms)
+            out.append(var.model_copy(update={"span": ref.span}))
+        if lo > hi:
+            self.err(f"universe of '{out[0].name}' is empty: lo={lo:g} > hi={hi:g}", universe,
+                     "write the universe as [lo, hi] with lo < hi", code="universe")
+        return out
+
+    def term(self, tree: Tree) -> mt.Term:
+        name, value, fou = tree.children
+        nominal_fou = None
+        if value.data == "shape":
+            shape = self.shape(value)
+        elif value.data == "crisp":
+            shape = mt.Constant(value=self.number(value.children[0]) or 0.0, span=self.span(value))
+        elif value.data == "crisp_pm":
+            c, _, d = value.children
+            c, d = self.number(c) or 0.0, self.number(d) or 0.0
+            if d < 0:
+                self.err(f"the spread after '+-' must be >= 0, got {d:g}", value, code="parameter")
+            shape = mt.Constant(value=c, span=self.span(value))
+            nominal_fou = mt.IntervalFou(lo=c - abs(d), hi=c + abs(d), span=self.span(value))
+        else:  # crisp_interval
+            lo, hi = self.numbers(value.children) or [0.0, 0.0]
+            if lo > hi:
+                self.err(f"interval consequent must satisfy lo <= hi, got [{lo:g}, {hi:g}]", value, code="parameter")
+            shape = mt.Constant(value=(lo + hi) / 2, span=self.span(value))
+            nominal_fou = mt.IntervalFou(lo=lo, hi=hi, span=self.span(value))
+        if fou is not None:
+            if nominal_fou is not None or shape.kind == "constant":
+                self.err(f"term '{name}' is crisp: give its interval as 'c +- d' or '[lo, hi]', not with 'fou'",
+                         fou, code="fou")
+            else:
+                nominal_fou = self.fou(fou.children[0])
+        return mt.Term(name=str(name), shape=shape, fou=nominal_fou, span=self.span(name))
+
+    def shape(self, tree: Tree):
+        name_token, *args = tree.children
+        kind = str(name_token)
+        cls = mt.MEMBERSHIP_SHAPES.get(kind)
+        if cls is None:
+            self.err(f"unknown membership function '{kind}' (known: {', '.join(mt.MEMBERSHIP_SHAPES)})",
+                     name_token, did_you_mean(kind, mt.MEMBERSHIP_SHAPES), code="unknown-shape")
+            return mt.Constant.model_construct(value=math.nan, span=self.span(tree))
+        names = mt.positional_params(cls)
+        fields: dict[str, float] = {}
+        positional = [a for a in args if a is not None and getattr(a, "data", None) != "keyword_arg"]
+        keywords = [a for a in args if a is not None and getattr(a, "data", None) == "keyword_arg"]
+        signature = f"{kind}({', '.join(names)}[, height: h])"
+        if len(positional) > len(names):
+            self.err(f"{kind} takes {len(names)} parameters ({', '.join(names)}), got {len(positional)}",
+                     tree, f"write {signature}", code="arity")
+        for n, a in zip(names, positional):
+            fields[n] = self.number(a)
+        for kw in keywords:
+            key, expr = kw.children
+            if str(key) not in (*names, "height"):
+                self.err(f"{kind} has no parameter '{key}' (known: {', '.join((*names, 'height'))})", key,
+                         did_you_mean(str(key), (*names, "height")), code="arity")
+            elif str(key) in fields:
+                self.err(f"{kind} parameter '{key}' is given twice", key, code="arity")
+            else:
+                fields[str(key)] = self.number(expr)
+        missing = [n for n in names if n not in fields]
+        if missing:
+            self.err(f"{kind} takes {len(names)} parameters ({', '.join(names)}), missing {', '.join(missing)}",
+                     tree, f"write {signature}", code="arity")
+        if missing or any(v is None for v in fields.values()):
+            return cls.model_construct(span=self.span(tree), **{n: fields.get(n) or 0.0 for n in names})
+        return self.make(cls, tree, **fields)
+
+    def interval(self, tree: Tree) -> tuple[float, float]:
+        values = self.numbers(tree.children) or [0.0, 0.0]
+        if values[0] > values[1]:
+            self.err(f"interval must satisfy lo <= hi, got [{values[0]:g}, {values[1]:g}]", tree, code="parameter")
+        return values[0], values[1]
+
+    def fou(self, tree: Tree):
+        span = self.span(tree)
+        kind = tree.data
+        if kind == "fou_explicit":
+            return mt.ExplicitFou(lower=self.shape(tree.children[0]), upper=self.shape(tree.children[1]), span=span)
+        if kind == "fou_lower_scaled":
+            scale_node, lag_node = tree.children if len(tree.children) == 2 else (tree.children[0], None)
+            scale = self.number(scale_node)
+            if lag_node is None:
+                lag = (0.0, 0.0)
+            elif isinstance(lag_node, Tree) and lag_node.data == "interval":
+                lag = self.interval(lag_node)
+            else:
+                v = self.number(lag_node) or 0.0
+                lag = (v, v)
+            if scale is None or not 0 < scale <= 1:
+                self.err(f"lower scale must lie in (0, 1], got {scale}", scale_node, code="fou")
+            if not all(0 <= g < 1 for g in lag):
+                self.err(f"lower lag must lie in [0, 1), got {lag[0]:g}, {lag[1]:g}", tree, code="fou")
+            return mt.LowerScaledFou(scale=scale or 1.0, lag=lag, span=span)
+        lo, hi = self.interval(tree.children[0])
+        cls = {"fou_sigma": mt.SigmaFou, "fou_mean": mt.MeanFou, "fou_width": mt.WidthFou}[kind]
+        return cls(lo=lo, hi=hi, span=span)
+
+    # ------------------------------------------------------------ rules
+    def rule(self, tree: Tree) -> Rule:
+        antecedent, *rest = tree.children
+        weight = 1.0
+        consequents = []
+        for node in rest:
+            if node is None:
+                continue
+            if node.data == "weight":
+                w = self.number(node.children[0])
+                if w is None or not 0 <= w <= 1:
+                    self.err(f"rule weight must lie in [0, 1], got {w}", node, code="parameter")
+                else:
+                    weight = w
+            else:
+                var, term = node.children
+                consequents.append(Assignment(variable=self.ref(var), term=self.ref(term), span=self.span(node)))
+        return Rule(antecedent=self.expr(antecedent), consequents=tuple(consequents), weight=weight,
+                    span=self.span(tree))
+
+    def expr(self, tree: Tree):
+        kind = tree.data
+        if kind == "proposition":
+            var, *hedges, term = tree.children
+            return Proposition(variable=self.ref(var), term=self.ref(term), hedges=tuple(str(h) for h in hedges),
+                               span=self.span(tree))
+        if kind == "not_expr":
+            return NotExpr(operand=self.expr(tree.children[0]), span=self.span(tree))
+        operands = tuple(self.expr(c) for c in tree.children)
+        if len(operands) == 1:
+            return operands[0]
+        cls = AndExpr if kind == "and_expr" else OrExpr
+        return cls(operands=operands, span=self.span(tree))
+
+    # ------------------------------------------------------------ tables
+    _CELL = re.compile(r"[A-Za-z_]\w*(?:[ \t]*/[ \t]*[A-Za-z_]\w*)*|-|\S+")
+
+    def table(self, tree: Tree) -> RuleTable:
+        row_var, col_var, *outputs, body = tree.children
+        outputs = tuple(self.ref(o) for o in outputs)
+        lines = self.table_lines(body)
+        columns: tuple[Ref, ...] = ()
+        rows = []
+        if not lines:
+            self.err("table has no header line of column terms", body,
+                     f"the first line lists the terms of '{col_var}', then one line per term of '{row_var}'",
+                     code="table")
+        else:
+            header, *row_lines = lines
+            columns = tuple(Ref(name=text, span=span) for text, span in header)
+            for bad in (c for c in columns if not re.fullmatch(r"[A-Za-z_]\w*", c.name)):
+                self.err(f"table header must list terms of '{col_var}', got '{bad.name}'", bad.span, code="table")
+            for cells in row_lines:
+                rows.append(self.table_row(cells, columns, outputs, str(row_var), str(col_var)))
+        return RuleTable(row_variable=self.ref(row_var), column_variable=self.ref(col_var), outputs=outputs,
+                         columns=columns, rows=tuple(rows), span=self.span(tree))
+
+    def table_lines(self, body: Token) -> list[list[tuple[str, Span]]]:
+        """The body's non-empty lines as (token text, span) lists; comments dropped, braces removed."""
+        text = str(body)[1:-1]
+        out = []
+        for offset, line_text in enumerate(text.split("\n")):
+            line_text = line_text.split("#", 1)[0]
+            line = body.line + offset
+            base = body.column + 1 if offset == 0 else 1  # the first line starts right after '{'
+            cells = [(m.group(), Span(self.path, line, base + m.start(), line, base + m.end()))
+                     for m in self._CELL.finditer(line_text)]
+            if cells:
+                out.append(cells)
+        return out
+
+    def table_row(self, cells, columns, outputs, row_var: str, col_var: str) -> TableRow:
+        (label_text, label_span), *rest = cells
+        label = Ref(name=label_text, span=label_span)
+        row_span = Span(label_span.path, label_span.line, label_span.column, rest[-1][1].end_line,
+                        rest[-1][1].end_column) if rest else label_span
+        if len(rest) != len(columns):
+            names = ", ".join(c.name for c in columns)
+            self.err(f"table row '{label_text}' has {len(rest)} cells, expected {len(columns)} (one per column: {names})",
+                     row_span, f"each row lists the row term of '{row_var}', then one cell per term of '{col_var}'",
+                     code="table")
+        parsed = []
+        for text, span in rest:
+            if text == "-":
+                parsed.append(())
+                continue
+            parts = [p.strip() for p in text.split("/")]
+            if not all(re.fullmatch(r"[A-Za-z_]\w*", p) for p in parts):
+                self.err(f"bad table cell '{text}'", span,
+                         f"a cell lists one term per output ({' / '.join(o.name for o in outputs)}), or '-' for no rule",
+                         code="table")
+                parsed.append(())
+                continue
+            if len(parts) != len(outputs):
+                self.err(f"table cell '{text}' has {len(parts)} term(s), expected {len(outputs)} "
+                         f"({' / '.join(o.name for o in outputs)})", span, code="table")
+            parsed.append(tuple(Ref(name=p, span=span) for p in parts))
+        return TableRow(label=label, cells=tuple(parsed), cell_spans=tuple(s for _, s in rest), span=row_span)
+
+    # ------------------------------------------------------------ systems
+    def system(self, tree: Tree) -> System:
+        name, *items = tree.children
+        inputs, layers, outputs = [], [], []
+        for item in items:
+            if item.data == "input_decl":
+                if item.children[3] is not None:
+                    self.err("system inputs take no terms: terms belong to the controllers they feed",
+                             item.children[3], code="system")
+                inputs.extend(self.variables(item, "input"))
+            elif item.data == "layer":
+                layer_name, *instances = item.children
+                built = [i for node in instances if node is not None for i in self.instances(node)]
+                layers.append(Layer(name=self.ref(layer_name), instances=tuple(built), span=self.span(item)))
+            else:
+                for wire in item.children:
+                    out_name, signal = wire.children
+                    outputs.append(SystemOutput(name=self.ref(out_name), source=self.signal(signal),
+                                                span=self.span(wire)))
+        return System(name=str(name), inputs=tuple(inputs), layers=tuple(layers), outputs=tuple(outputs),
+                      span=self.span(name))
+
+    def instances(self, tree: Tree) -> list[Instance]:
+        target, controller, *wires = tree.children
+        names = [self.ref(target)] if isinstance(target, Token) else self.name_range(target)
+        n = len(names)
+        per_wire: list[tuple[Ref, list]] = []
+        for w in wires:
+            if w is None:
+                continue
+            port, source = w.children
+            sources = self.sources(source)
+            if len(sources) not in (1, n):
+                self.err(f"wire '{port}' gives {len(sources)} signals for {n} instances", source,
+                         "a range of instances takes a single signal or a range of the same length", code="range")
+                sources = sources[:1]
+            per_wire.append((self.ref(port), [(s, self.span(w)) for s in sources]))
+        out = []
+        for k, name in enumerate(names):
+            built = tuple(
+                Wire(port=port, source=srcs[k if len(srcs) == n else 0][0], span=srcs[0][1]) for port, srcs in per_wire
+            )
+            out.append(Instance(name=name, controller=self.ref(controller), wires=built, span=name.span))
+        return out
+
+    def sources(self, tree: Tree) -> list:
+        if tree.data == "signal":
+            return [self.signal(tree)]
+        if tree.data == "constant_source":
+            *neg, number = tree.children
+            value = float(number)
+            return [-value if neg and neg[0] is not None else value]
+        first, last = (self.signal(c) for c in tree.children)
+        if first.instance is None:  # ir0 .. ir7
+            refs = self.name_range(Tree("name_range", [tree.children[0].children[0], tree.children[1].children[0]],
+                                        tree.meta))
+            return [Signal(port=r.name, span=r.span) for r in refs]
+        if first.port != last.port:
+            self.err(f"signal range '{first} .. {last}' must name the same output on both ends", tree, code="range")
+            return [first]
+        head, tail = tree.children[0].children[0], tree.children[1].children[0]
+        refs = self.name_range(Tree("name_range", [head, tail], tree.meta))
+        return [Signal(instance=r.name, port=first.port, span=r.span) for r in refs]
+
+    def signal(self, tree: Tree) -> Signal:
+        parts = [str(t) for t in tree.children if t is not None]
+        if len(parts) == 1:
+            return Signal(port=parts[0], span=self.span(tree))
+        return Signal(instance=parts[0], port=parts[1], span=self.span(tree))
+
+
+def transform(tree: Tree, text: str, path: str) -> tuple[Document, list[Diagnostic]]:
+    """Build the model of one file from its parse tree; returns it with the problems met on the way."""
+    build = _Build(path)
+    document = build.document(tree, text)
+    return document, build.diagnostics

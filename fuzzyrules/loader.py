@@ -1,0 +1,97 @@
+"""Files -> checked `Document`s: parse, build the model, resolve `use`, run the checks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from fuzzyrules.dsl.parser import parse_text
+from fuzzyrules.dsl.transformer import transform
+from fuzzyrules.errors import Diagnostic, FuzzyRulesError, ModelError, error, sort_diagnostics
+from fuzzyrules.model.document import Document
+
+MAX_SOURCE_BYTES = 8 * 1024 * 1024
+"""Larger files are refused with a diagnostic rather than parsed (bounded time and memory)."""
+
+
+@dataclass
+class Loaded:
+    """What reading a file gave: the document (None if it could not be built) and every diagnostic."""
+
+    document: Document | None
+    diagnostics: list[Diagnostic]
+    sources: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        """True when no diagnostic is an error."""
+        return self.document is not None and not any(d.severity == "error" for d in self.diagnostics)
+
+
+def _read_text(path: Path) -> tuple[str | None, Diagnostic | None]:
+    try:
+        if path.stat().st_size > MAX_SOURCE_BYTES:
+            return None, error(f"file is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB: {path}", None, code="io")
+        return path.read_text(encoding="utf-8"), None
+    except FileNotFoundError:
+        return None, error(f"no such file: {path}", None, code="io")
+    except UnicodeDecodeError as e:
+        return None, error(f"file is not UTF-8 text: {path} ({e.reason} at byte {e.start})", None, code="io")
+    except OSError as e:
+        return None, error(f"cannot read {path}: {e.strerror}", None, code="io")
+
+
+def read_text(text: str, path: str = "<text>", *, check: bool = True, _stack: tuple[str, ...] = ()) -> Loaded:
+    """Parse and build `text` (as if read from `path`), resolve its `use` items relative to it, check it."""
+    from fuzzyrules.model.check import check as run_checks  # the checks import the compiler's kernels
+
+    sources = {path: text}
+    try:
+        tree = parse_text(text, path)
+    except FuzzyRulesError as e:
+        return Loaded(None, e.diagnostics, sources)
+    document, diagnostics = transform(tree, text, path)
+    used = []
+    for use in document.uses:
+        target = (Path(path).parent / use.path) if path != "<text>" else Path(use.path)
+        key = str(target)
+        if key in _stack or key == path:
+            diagnostics.append(error(f"'use' cycle: {' -> '.join((*_stack, path, key))}", use.span, code="use"))
+            continue
+        content, problem = _read_text(target)
+        if problem is not None:
+            diagnostics.append(error(problem.message, use.span, "paths in 'use' are relative to this file", "use"))
+            continue
+        sub = read_text(content, key, check=check, _stack=(*_stack, path))
+        sources.update(sub.sources)
+        diagnostics.extend(sub.diagnostics)
+        if sub.document is not None:
+            used.append(sub.document)
+    document = document.model_copy(update={"used": tuple(used)})
+    if check:
+        diagnostics.extend(run_checks(document))
+    return Loaded(document, sort_diagnostics(diagnostics), sources)
+
+
+def read(path: str | Path, *, check: bool = True) -> Loaded:
+    """Read a `.rules` file; never raises for problems in the file (they are diagnostics)."""
+    text, problem = _read_text(Path(path))
+    if problem is not None:
+        return Loaded(None, [problem], {})
+    return read_text(text, str(path), check=check)
+
+
+def load(path: str | Path) -> Document:
+    """Parse and check a `.rules` file; raises `FuzzyRulesError` (with every diagnostic) on any error."""
+    loaded = read(path)
+    if not loaded.ok:
+        raise ModelError(loaded.diagnostics, loaded.sources)
+    return loaded.document
+
+
+def loads(text: str, path: str = "<text>") -> Document:
+    """Like `load`, from a string."""
+    loaded = read_text(text, path)
+    if not loaded.ok:
+        raise ModelError(loaded.diagnostics, loaded.sources)
+    return loaded.document

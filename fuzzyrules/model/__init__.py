@@ -1,0 +1,15 @@
+"""The validated model of `.rules` files (pydantic v2, frozen, no numpy)."""
+
+from fuzzyrules.model.base import Node, Ref
+from fuzzyrules.model.controller import Controller, NoFireDefault, NoFireError, Settings
+from fuzzyrules.model.document import Document, Use
+from fuzzyrules.model.rules import AndExpr, Assignment, NotExpr, OrExpr, Proposition, Rule, RulesBlock, RuleTable
+from fuzzyrules.model.system import Instance, Layer, Signal, System, SystemOutput, Wire
+from fuzzyrules.model.terms import Term
+from fuzzyrules.model.variables import Variable
+
+__all__ = [
+    "AndExpr", "Assignment", "Controller", "Document", "Instance", "Layer", "NoFireDefault", "NoFireError",
+    "Node", "NotExpr", "OrExpr", "Proposition", "Ref", "Rule", "RuleTable", "RulesBlock", "Settings", "Signal",
+    "System", "SystemOutput", "Term", "Use", "Variable", "Wire",
+]

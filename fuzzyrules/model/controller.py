@@ -1,0 +1,98 @@
+"""A controller: its operators, variables and rule sources."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import Field
+
+from fuzzyrules.model.base import Node, Ref
+from fuzzyrules.model.rules import Rule, RuleSource
+from fuzzyrules.model.variables import Variable
+
+T_NORMS = ("min", "product", "lukasiewicz", "drastic", "einstein", "hamacher", "nilpotent")
+S_NORMS = ("max", "probor", "bounded", "drastic", "einstein", "hamacher", "nilpotent", "sum")
+DEFUZZIFIERS = ("cos", "centroid")
+REDUCERS = ("km", "ekm", "eiasc", "exhaustive")
+SAMPLINGS = ("midpoint", "inclusive")
+
+TNorm = Literal["min", "product", "lukasiewicz", "drastic", "einstein", "hamacher", "nilpotent"]
+SNorm = Literal["max", "probor", "bounded", "drastic", "einstein", "hamacher", "nilpotent", "sum"]
+
+
+class Settings(Node):
+    """Operators of one controller (each has a default, so a file states only what it changes).
+
+    `defuzzifier` is `cos` (centre of sets: weighted average of consequent centroids, eq. 15 for IT2) or
+    `centroid` (Mamdani: implication, aggregation, centroid of the aggregated set sampled at `resolution`
+    points; for IT2 the centroid type reduction of the aggregated IT2 set).
+    """
+
+    t_norm: TNorm = "min"
+    s_norm: SNorm = "max"
+    implication: TNorm = "min"
+    aggregation: SNorm = "max"
+    defuzzifier: Literal["cos", "centroid"] = "cos"
+    resolution: int = 1000
+    sampling: Literal["midpoint", "inclusive"] = "midpoint"
+    reducer: Literal["km", "ekm", "eiasc", "exhaustive"] = "km"
+
+
+class DefaultValue(Node):
+    """`output = value` in a `when no rule fires` clause."""
+
+    variable: Ref
+    value: float
+
+
+class NoFireError(Node):
+    """When no rule fires, evaluation raises an error naming the input."""
+
+    kind: Literal["error"] = "error"
+
+
+class NoFireDefault(Node):
+    """When no rule fires, each output takes its stated default value."""
+
+    kind: Literal["default"] = "default"
+    values: tuple[DefaultValue, ...]
+
+    def value(self, output: str) -> float | None:
+        """The default of `output`, or None when it is not given."""
+        return next((v.value for v in self.values if v.variable.name == output), None)
+
+
+NoFire = Annotated[Union[NoFireError, NoFireDefault], Field(discriminator="kind")]
+
+
+class Controller(Node):
+    """A fuzzy controller definition (instantiable several times in a system)."""
+
+    kind: Literal["controller"] = "controller"
+    name: str
+    settings: Settings = Settings()
+    no_fire: NoFire = NoFireError()
+    inputs: tuple[Variable, ...] = ()
+    outputs: tuple[Variable, ...] = ()
+    body: tuple[RuleSource, ...] = ()
+
+    def rules(self) -> tuple[Rule, ...]:
+        """All rules, from rule blocks and tables, in source order."""
+        out: list[Rule] = []
+        for source in self.body:
+            out.extend(source.rules if source.kind == "rules" else source.rules())
+        return tuple(out)
+
+    def variable(self, name: str) -> Variable | None:
+        """The input or output variable called `name`, or None."""
+        return next((v for v in (*self.inputs, *self.outputs) if v.name == name), None)
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        """Input names in declaration order."""
+        return tuple(v.name for v in self.inputs)
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        """Output names in declaration order."""
+        return tuple(v.name for v in self.outputs)

@@ -1,0 +1,103 @@
+"""Model -> canonical text: rules, inference tables and system wiring (golden tests and `fuzzy check`)."""
+
+from __future__ import annotations
+
+from fuzzyrules.model.controller import Controller
+from fuzzyrules.model.document import Document
+from fuzzyrules.model.rules import AndExpr, NotExpr, OrExpr, Proposition, Rule, RuleTable
+from fuzzyrules.model.system import Signal, System
+from fuzzyrules.model.variables import Variable
+
+
+def render_expr(expr, parent: str | None = None) -> str:
+    """An antecedent as text, parenthesised only where precedence needs it."""
+    if isinstance(expr, Proposition):
+        return " ".join((expr.variable.name, "is", *expr.hedges, expr.term.name))
+    if isinstance(expr, NotExpr):
+        return f"not ({render_expr(expr.operand)})"
+    word = "and" if isinstance(expr, AndExpr) else "or"
+    text = f" {word} ".join(render_expr(e, word) for e in expr.operands)
+    return f"({text})" if parent == "and" and isinstance(expr, OrExpr) else text
+
+
+def render_rule(rule: Rule) -> str:
+    """`if ... then out is term, ... [with w]`."""
+    then = ", ".join(f"{c.variable.name} is {c.term.name}" for c in rule.consequents)
+    weight = f" with {rule.weight:g}" if rule.weight != 1.0 else ""
+    return f"if {render_expr(rule.antecedent)} then {then}{weight}"
+
+
+def _num(v: float) -> str:
+    return f"{v:.6g}"
+
+
+def render_variable(v: Variable) -> str:
+    """`name [lo, hi] unit: term term ...`."""
+    unit = f" {v.unit}" if v.unit else ""
+    terms = f": {' '.join(v.term_names)}" if v.terms else ""
+    return f"{v.name} [{_num(v.lo)}, {_num(v.hi)}]{unit}{terms}"
+
+
+def table_cells(table: RuleTable) -> list[list[str]]:
+    """The table as a grid of strings: the header row first, then one row per row term."""
+    corner = f"{table.row_variable.name} \\ {table.column_variable.name}"
+    grid = [[corner, *(c.name for c in table.columns)]]
+    for row in table.rows:
+        grid.append([row.label.name, *("/".join(t.name for t in cell) if cell else "-" for cell in row.cells)])
+    return grid
+
+
+def render_table(table: RuleTable) -> str:
+    """An inference table as aligned text, in the layout of the source."""
+    grid = table_cells(table)
+    widths = [max(len(r[j]) if j < len(r) else 0 for r in grid) for j in range(max(map(len, grid)))]
+    outputs = " / ".join(o.name for o in table.outputs)
+    lines = [f"table {table.row_variable.name} x {table.column_variable.name} -> {outputs}"]
+    lines += ["  " + "  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in grid]
+    return "\n".join(lines)
+
+
+def render_controller(c: Controller) -> str:
+    """A controller summary: operators, variables, tables and plain rules."""
+    s = c.settings
+    lines = [f"controller {c.name}"]
+    ops = f"and {s.t_norm}, or {s.s_norm}, defuzzify {s.defuzzifier}"
+    if s.defuzzifier == "centroid":
+        ops += f" ({s.resolution} {s.sampling}), implication {s.implication}, aggregation {s.aggregation}"
+    lines.append(f"  operators: {ops}, reduce {s.reducer}")
+    if c.no_fire.kind == "error":
+        lines.append("  when no rule fires: error")
+    else:
+        lines.append("  when no rule fires: " + ", ".join(f"{v.variable.name} = {_num(v.value)}" for v in c.no_fire.values))
+    lines += [f"  input  {render_variable(v)}" for v in c.inputs]
+    lines += [f"  output {render_variable(v)}" for v in c.outputs]
+    lines.append(f"  rules: {len(c.rules())}")
+    for source in c.body:
+        if source.kind == "table":
+            lines += ["  " + line for line in render_table(source).split("\n")]
+        else:
+            lines += [f"  {render_rule(r)}" for r in source.rules]
+    return "\n".join(lines)
+
+
+def _source(s: Signal | float) -> str:
+    return str(s) if isinstance(s, Signal) else _num(s)
+
+
+def render_system(system: System) -> str:
+    """A system's wiring: inputs, each layer's instances with their wires, outputs."""
+    lines = [f"system {system.name}"]
+    lines += [f"  input  {render_variable(v)}" for v in system.inputs]
+    for layer in system.layers:
+        lines.append(f"  layer {layer.name.name}")
+        for i in layer.instances:
+            wires = ", ".join(f"{w.port.name} <- {_source(w.source)}" for w in i.wires)
+            lines.append(f"    {i.name.name} = {i.controller.name}({wires})")
+    lines += [f"  output {o.name.name} <- {o.source}" for o in system.outputs]
+    return "\n".join(lines)
+
+
+def render_document(document: Document) -> str:
+    """Every controller and system of a file, canonically (the golden-test view of a `.rules` file)."""
+    parts = [render_controller(c) for c in document.controllers] + [render_system(s) for s in document.systems]
+    return "\n\n".join(parts) + "\n"

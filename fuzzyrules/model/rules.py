@@ -1,0 +1,129 @@
+"""Rules: `if ... then ...` lines and inference tables, which expand to the same `Rule`s."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import Field
+
+from fuzzyrules.model.base import Node, Ref
+
+HEDGES = ("not", "very", "somewhat", "extremely", "seldom")
+"""Hedges a proposition may carry, applied right to left (`very not Z` is very(not(Z)))."""
+
+
+class Proposition(Node):
+    """`variable is [hedges] term`."""
+
+    kind: Literal["is"] = "is"
+    variable: Ref
+    term: Ref
+    hedges: tuple[str, ...] = ()
+
+
+class AndExpr(Node):
+    """A conjunction; evaluated with the controller's t-norm."""
+
+    kind: Literal["and"] = "and"
+    operands: tuple[Expr, ...]
+
+
+class OrExpr(Node):
+    """A disjunction; evaluated with the controller's s-norm."""
+
+    kind: Literal["or"] = "or"
+    operands: tuple[Expr, ...]
+
+
+class NotExpr(Node):
+    """The standard complement 1 - mu of a sub-expression."""
+
+    kind: Literal["not"] = "not"
+    operand: Expr
+
+
+Expr = Annotated[Union[Proposition, AndExpr, OrExpr, NotExpr], Field(discriminator="kind")]
+AndExpr.model_rebuild()
+OrExpr.model_rebuild()
+NotExpr.model_rebuild()
+
+
+class Assignment(Node):
+    """A consequent `output is term`."""
+
+    variable: Ref
+    term: Ref
+
+
+class Rule(Node):
+    """One rule: antecedent, consequents (one or more outputs) and a weight in [0, 1]."""
+
+    antecedent: Expr
+    consequents: tuple[Assignment, ...]
+    weight: float = 1.0
+
+    def propositions(self) -> list[Proposition]:
+        """Every `variable is term` of the antecedent, left to right."""
+        out: list[Proposition] = []
+
+        def walk(e: Expr) -> None:
+            if isinstance(e, Proposition):
+                out.append(e)
+            elif isinstance(e, NotExpr):
+                walk(e.operand)
+            else:
+                for o in e.operands:
+                    walk(o)
+
+        walk(self.antecedent)
+        return out
+
+
+class RulesBlock(Node):
+    """A `rules { ... }` block."""
+
+    kind: Literal["rules"] = "rules"
+    rules: tuple[Rule, ...]
+
+
+class TableRow(Node):
+    """One row of a table: the row term and one cell per column; a cell lists one term per output, or is empty."""
+
+    label: Ref
+    cells: tuple[tuple[Ref, ...], ...]
+    cell_spans: tuple[object, ...] = Field(default=(), exclude=True, repr=False)
+
+
+class RuleTable(Node):
+    """`table rows x columns -> out1 / out2 { ... }`: a 2-D inference matrix, one rule per non-empty cell."""
+
+    kind: Literal["table"] = "table"
+    row_variable: Ref
+    column_variable: Ref
+    outputs: tuple[Ref, ...]
+    columns: tuple[Ref, ...]
+    rows: tuple[TableRow, ...]
+
+    def rules(self) -> tuple[Rule, ...]:
+        """The table as rules: `if row is R and column is C then out_k is cell_k`, row by row."""
+        rules = []
+        for row in self.rows:
+            for j, cell in enumerate(row.cells):
+                if not cell or j >= len(self.columns):
+                    continue
+                span = row.cell_spans[j] if j < len(row.cell_spans) else row.span
+                antecedent = AndExpr(
+                    operands=(
+                        Proposition(variable=self.row_variable, term=row.label, span=row.label.span),
+                        Proposition(variable=self.column_variable, term=self.columns[j], span=self.columns[j].span),
+                    ),
+                    span=span,
+                )
+                consequents = tuple(
+                    Assignment(variable=out, term=term, span=term.span) for out, term in zip(self.outputs, cell)
+                )
+                rules.append(Rule(antecedent=antecedent, consequents=consequents, span=span))
+        return tuple(rules)
+
+
+RuleSource = Annotated[Union[RulesBlock, RuleTable], Field(discriminator="kind")]

@@ -1,0 +1,24 @@
+"""Interval type-2 centre-of-sets type reduction: KM, EKM, EIASC and an exhaustive oracle.
+
+See :mod:`fuzzyrules.typereduce.reduce` for the switch-index convention shared by all methods.
+"""
+
+from .reduce import (
+    METHODS,
+    Endpoint,
+    Interval,
+    centroid_interval,
+    left_endpoint,
+    reduce_interval,
+    right_endpoint,
+)
+
+__all__ = [
+    "METHODS",
+    "Endpoint",
+    "Interval",
+    "centroid_interval",
+    "left_endpoint",
+    "reduce_interval",
+    "right_endpoint",
+]
