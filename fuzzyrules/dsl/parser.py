@@ -72,7 +72,8 @@ def parse_text(text: str, path: str = "<text>") -> Tree:
 
 def _position(e: UnexpectedInput, text: str) -> tuple[int, int]:
     line, column = getattr(e, "line", -1), getattr(e, "column", -1)
-    if line is None or line < 1:  # end of file: point just past the last character
-        lines = text.split("\n")
+    at_end = isinstance(e, UnexpectedEOF) or getattr(getattr(e, "token", None), "type", "") == "$END"
+    if at_end or line is None or line < 1:  # end of file: point just past the last character
+        lines = text.rstrip().split("\n")
         return len(lines), len(lines[-1]) + 1
     return line, column

@@ -69,7 +69,7 @@ class _Build:
             for problem in exc.errors():
                 message = str(problem["msg"]).removeprefix("Value error, ")
                 self.err(message, span, code="parameter")
-            return cls.model_construct(span=span, **fields)
+            return cls.unchecked(span=span, **fields)
 
     # ------------------------------------------------------------ numbers
     def value(self, node: Tree | Token) -> float | _Symbol:
@@ -294,7 +294,7 @@ class _Build:
         if cls is None:
             self.err(f"unknown membership function '{kind}' (known: {', '.join(mt.MEMBERSHIP_SHAPES)})",
                      name_token, did_you_mean(kind, mt.MEMBERSHIP_SHAPES), code="unknown-shape")
-            return mt.Constant.model_construct(value=math.nan, span=self.span(tree))
+            return mt.Constant.unchecked(value=math.nan, span=self.span(tree))
         names = mt.positional_params(cls)
         fields: dict[str, float] = {}
         positional = [a for a in args if a is not None and getattr(a, "data", None) != "keyword_arg"]
@@ -319,7 +319,7 @@ class _Build:
             self.err(f"{kind} takes {len(names)} parameters ({', '.join(names)}), missing {', '.join(missing)}",
                      tree, f"write {signature}", code="arity")
         if missing or any(v is None for v in fields.values()):
-            return cls.model_construct(span=self.span(tree), **{n: fields.get(n) or 0.0 for n in names})
+            return cls.unchecked(span=self.span(tree), **{n: fields.get(n) or 0.0 for n in names})
         return self.make(cls, tree, **fields)
 
     def interval(self, tree: Tree) -> tuple[float, float]:
@@ -430,7 +430,9 @@ class _Build:
                         rest[-1][1].end_column) if rest else label_span
         if len(rest) != len(columns):
             names = ", ".join(c.name for c in columns)
-            self.err(f"table row '{label_text}' has {len(rest)} cells, expected {len(columns)} (one per column: {names})",
+            cells_word = "cell" if len(rest) == 1 else "cells"
+            self.err(f"table row '{label_text}' has {len(rest)} {cells_word}, expected {len(columns)} "
+                     f"(one per column: {names})",
                      row_span, f"each row lists the row term of '{row_var}', then one cell per term of '{col_var}'",
                      code="table")
         parsed = []
@@ -446,7 +448,7 @@ class _Build:
                 parsed.append(())
                 continue
             if len(parts) != len(outputs):
-                self.err(f"table cell '{text}' has {len(parts)} term(s), expected {len(outputs)} "
+                self.err(f"table cell '{text}' has {len(parts)} {'term' if len(parts) == 1 else 'terms'}, expected {len(outputs)} "
                          f"({' / '.join(o.name for o in outputs)})", span, code="table")
             parsed.append(tuple(Ref(name=p, span=span) for p in parts))
         return TableRow(label=label, cells=tuple(parsed), cell_spans=tuple(s for _, s in rest), span=row_span)

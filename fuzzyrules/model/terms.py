@@ -9,9 +9,9 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal, Union
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, field_validator
 
-from fuzzyrules.model.base import Node
+from fuzzyrules.model.base import Node, invariant
 
 
 def _ordered(kind: str, names: str, values: list[float]) -> None:
@@ -30,12 +30,11 @@ class _Shape(Node):
             raise ValueError(f"height must lie in (0, 1], got {v:g}")
         return v
 
-    @model_validator(mode="after")
-    def _finite(self) -> _Shape:
+    @invariant
+    def _finite(self) -> None:
         bad = [f"{k}={v}" for k, v in self.params().items() if not math.isfinite(v)]
         if bad:
             raise ValueError(f"{self.kind} parameters must be finite numbers, got {', '.join(bad)}")
-        return self
 
     def params(self) -> dict[str, float]:
         """The kernel parameters by name (no `kind`, no span)."""
@@ -50,10 +49,9 @@ class Triangle(_Shape):
     b: float
     c: float
 
-    @model_validator(mode="after")
-    def _order(self) -> Triangle:
+    @invariant
+    def _order(self) -> None:
         _ordered("triangle", "a b c", [self.a, self.b, self.c])
-        return self
 
 
 class Trapezoid(_Shape):
@@ -65,10 +63,9 @@ class Trapezoid(_Shape):
     c: float
     d: float
 
-    @model_validator(mode="after")
-    def _order(self) -> Trapezoid:
+    @invariant
+    def _order(self) -> None:
         _ordered("trapezoid", "a b c d", [self.a, self.b, self.c, self.d])
-        return self
 
 
 class Gaussian(_Shape):
@@ -95,14 +92,13 @@ class Gaussian2(_Shape):
     mean2: float
     sigma2: float
 
-    @model_validator(mode="after")
-    def _valid(self) -> Gaussian2:
+    @invariant
+    def _valid(self) -> None:
         if self.sigma1 < 0 or self.sigma2 < 0:
             raise ValueError(f"gaussian2 sigmas must be >= 0, got sigma1={self.sigma1:g} sigma2={self.sigma2:g}")
         if self.mean1 > self.mean2 and self.sigma1 == 0 and self.sigma2 == 0:
             raise ValueError(f"gaussian2 with mean1 > mean2 and both sigmas 0 is zero everywhere, "
                              f"got mean1={self.mean1:g} mean2={self.mean2:g}")
-        return self
 
 
 class Bell(_Shape):
@@ -113,11 +109,10 @@ class Bell(_Shape):
     width: float
     slope: float
 
-    @model_validator(mode="after")
-    def _valid(self) -> Bell:
+    @invariant
+    def _valid(self) -> None:
         if self.width < 0 or self.slope <= 0:
             raise ValueError(f"bell needs width >= 0 and slope > 0, got width={self.width:g} slope={self.slope:g}")
-        return self
 
 
 class Sigmoid(_Shape):
@@ -135,10 +130,9 @@ class ZShape(_Shape):
     a: float
     b: float
 
-    @model_validator(mode="after")
-    def _order(self) -> ZShape:
+    @invariant
+    def _order(self) -> None:
         _ordered("zshape", "a b", [self.a, self.b])
-        return self
 
 
 class SShape(_Shape):
@@ -148,10 +142,9 @@ class SShape(_Shape):
     a: float
     b: float
 
-    @model_validator(mode="after")
-    def _order(self) -> SShape:
+    @invariant
+    def _order(self) -> None:
         _ordered("sshape", "a b", [self.a, self.b])
-        return self
 
 
 class PiShape(_Shape):
@@ -163,10 +156,9 @@ class PiShape(_Shape):
     c: float
     d: float
 
-    @model_validator(mode="after")
-    def _order(self) -> PiShape:
+    @invariant
+    def _order(self) -> None:
         _ordered("pishape", "a b c d", [self.a, self.b, self.c, self.d])
-        return self
 
 
 class Rectangle(_Shape):
@@ -176,10 +168,9 @@ class Rectangle(_Shape):
     a: float
     b: float
 
-    @model_validator(mode="after")
-    def _order(self) -> Rectangle:
+    @invariant
+    def _order(self) -> None:
         _ordered("rectangle", "a b", [self.a, self.b])
-        return self
 
 
 class Constant(Node):

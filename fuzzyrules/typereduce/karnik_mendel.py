@@ -68,51 +68,64 @@ def switch_bounds(w_hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return k_min, np.maximum(m - 1, k_min)
 
 
-def _locate(c: np.ndarray, y: np.ndarray, k_min: np.ndarray, k_max: np.ndarray) -> np.ndarray:
-    """Switch point with ``c_k <= y <= c_{k+1}`` (eqs. 7, 12), as the count of ``c <= y``, clipped to the bounds."""
-    # The largest such k: every item with c_i <= y takes w_hi, which keeps the denominator positive under ties.
-    return np.clip(np.searchsorted(c, y, side="right"), k_min, k_max)
-
-
-def _iterate(
-    c: np.ndarray, y: np.ndarray, k: np.ndarray, evaluate, k_min: np.ndarray, k_max: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+def _iterate(c: np.ndarray, y: np.ndarray, k: np.ndarray, evaluate, weights, k_min: np.ndarray, k_max: np.ndarray):
     """Shared KM/EKM loop: relocate k from the current y until k stops changing (step 5, exact and finite).
 
-    ``evaluate(rows, k_rows)`` returns the new y of the given rows. Returns ``(k, iterations)``, where iterations
-    counts the switch-point searches of each row.
+    Step 2 finds ``k`` with ``c_k <= y <= c_{k+1}`` as the count of ``c <= y``: every item with ``c_i <= y`` takes
+    ``w_hi``, which keeps the denominator positive under ties. Where some ``c_i`` is within rounding of ``fl(y)``
+    the comparison is made exactly instead, from the sign of ``sum_j (c_i - c_j) w_j = (c_i - y) sum_j w_j``: the
+    items with ``c_j = c_i`` drop out of that sum, so an item that dominates the denominator can no longer round
+    ``y`` onto its own ``c`` and hide on which side the others pull (a false fixed point, or a 2-cycle, with
+    firing strengths spread over more than 1e16).
 
-    Before a row stops, items at ``w_hi`` whose ``c`` equals ``y`` to rounding are tried at ``w_lo``. In exact
-    arithmetic this never helps (the KM fixed point is the minimum), but when such an item dominates the
-    denominator, ``fl(y)`` rounds onto its ``c`` and hides that dropping it lowers ``y`` by O(1): a false fixed
-    point. Adding weight is harmless (it moves y by at most ``|c_i - y|``), so only that direction is checked.
+    Args:
+        c: (M,) sorted ascending.
+        y: (N,) current means, updated in place.
+        k: (N,) current switch counts (-1 before the first search), updated in place.
+        evaluate: ``evaluate(rows, k_rows) -> y_rows``, eq. 9 for the given rows and switch counts.
+        weights: ``weights(rows, k_rows) -> (len(rows), M)`` weights that produced ``y[rows]``.
+        k_min: (N,) lower bounds of k from :func:`switch_bounds`.
+        k_max: (N,) upper bounds of k.
+
+    Returns:
+        ``(k, iterations)``, iterations counting the switch-point searches of each row.
     """
     m = c.shape[0]
-    # Bound on the rounding error of a weighted mean of M terms, relative to max |c|.
-    tol = 4.0 * (m + 1) * np.finfo(float).eps * float(np.max(np.abs(c)))
+    # Bound on the rounding error of a weighted mean of M terms, in units of max |c|.
+    tol = 8.0 * (m + 1) * np.finfo(float).eps * float(np.max(np.abs(c)))
+    diff = c[:, None] - c[None, :]  # diff[i, j] = c_i - c_j
     iterations = np.zeros(k.shape[0], dtype=np.int64)
     active = np.arange(k.shape[0])
     # KM changes k at most M times; the guard only stops a floating-point cycle between tied switch points.
     for _ in range(m + 2):
         if active.size == 0:
             break
-        k_new = _locate(c, y[active], k_min[active], k_max[active])
+        y_act = y[active]
+        k_new = np.searchsorted(c, y_act, side="right")
+        near = np.flatnonzero(np.searchsorted(c, y_act - tol, side="left") < np.searchsorted(c, y_act + tol))
+        if near.size:
+            rows = active[near]
+            k_new[near] = (weights(rows, k[rows]) @ diff.T <= 0).sum(axis=-1)
+        k_new = np.clip(k_new, k_min[active], k_max[active])
         iterations[active] += 1
         moved = k_new != k[active]
-        done = active[~moved]
         active = active[moved]
         k[active] = k_new[moved]
         y[active] = evaluate(active, k[active])
-        k_alt = np.clip(np.searchsorted(c, y[done] - tol, side="left"), k_min[done], k[done])
-        retry = k_alt < k[done]
-        if retry.any():
-            rows, k_try = done[retry], k_alt[retry]
-            y_try = evaluate(rows, k_try)
-            better = y_try < y[rows]
-            rows, k_try = rows[better], k_try[better]
-            k[rows], y[rows] = k_try, y_try[better]
-            active = np.concatenate([active, rows])
     return k, iterations
+
+
+def _switched_weights(w_lo: np.ndarray, w_hi: np.ndarray):
+    """``weights(rows, k_rows)`` for :func:`_iterate`: eq. 8 weights, or KM's initial midpoints where k = -1."""
+
+    def weights(rows: np.ndarray, k_rows: np.ndarray) -> np.ndarray:
+        lead = np.arange(w_hi.shape[1]) < k_rows[:, None]
+        w = np.where(lead, w_hi[rows], w_lo[rows])
+        start = k_rows < 0
+        w[start] = 0.5 * (w_lo[rows[start]] + w_hi[rows[start]])
+        return w
+
+    return weights
 
 
 def km_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bool = False):
@@ -135,7 +148,9 @@ def km_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bool 
     k_min, k_max = switch_bounds(w_hi)
     y = weighted_mean(c, 0.5 * (w_lo + w_hi))
     k = np.full(y.shape[0], -1, dtype=np.int64)
-    return _iterate(c, y, k, lambda rows, kr: switched_mean(c, w_hi[rows], w_lo[rows], kr), k_min, k_max)
+    return _iterate(
+        c, y, k, lambda rows, kr: switched_mean(c, w_hi[rows], w_lo[rows], kr), _switched_weights(w_lo, w_hi), k_min, k_max
+    )
 
 
 def ekm_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bool = False):
@@ -171,4 +186,5 @@ def ekm_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bool
     def evaluate(rows: np.ndarray, kr: np.ndarray) -> np.ndarray:
         return (a0[rows] + p[rows, kr]) / (b0[rows] + q[rows, kr])
 
-    return _iterate(c, evaluate(np.arange(k.shape[0]), k), k, evaluate, k_min, k_max)
+    y = evaluate(np.arange(k.shape[0]), k)
+    return _iterate(c, y, k, evaluate, _switched_weights(w_lo, w_hi), k_min, k_max)

@@ -14,7 +14,7 @@ import pytest
 
 from fuzzyrules.typereduce import centroid_interval
 
-pytestmark = pytest.mark.filterwarnings("error")
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 CONFORMANCE = Path(__file__).resolve().parents[2].parent / "shared" / "conformance"
 CSV_PATH = CONFORMANCE / "it2" / "mendel2001_example9_4_centroids.csv"

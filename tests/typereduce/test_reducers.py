@@ -20,7 +20,7 @@ from fuzzyrules.typereduce import (
 )
 
 # Any numpy RuntimeWarning (0/0, invalid value) is a failure.
-pytestmark = pytest.mark.filterwarnings("error")
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 ALL = ("km", "ekm", "eiasc", "exhaustive")
 PROPERTY = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -151,6 +151,22 @@ def test_zero_width_equals_type1_by_hand(method):
     assert left.y[0] == pytest.approx(2.6, abs=1e-12) and right.y[0] == pytest.approx(2.6, abs=1e-12)
 
 
+@pytest.mark.parametrize("method", ALL)
+def test_dominant_item_does_not_hide_the_optimum(method):
+    # Row 0: c = [0, 1, 2], w_lo = [1e-30, 0, 0], w_hi = [1e-30, 1, 0].
+    #   y_l: item 1 at its lower firing 0 leaves item 0 alone -> y_l = 0 exactly.
+    #   The KM start y' = 0.5/(0.5 + 1e-30) rounds to 1.0 = c_1, and with item 1 upper y'' = 1/(1 + 1e-30) rounds
+    #   to 1.0 again: comparing c_k <= fl(y) naively stops there, at 1 instead of 0.
+    #   y_r: item 1 upper -> 1/(1 + 1e-30) = 1 - 1e-30, i.e. 1.0 in floating point.
+    # Row 1 is its mirror image: y_l = 1 + 1e-30 -> 1.0, y_r = 2.
+    c = [0.0, 1.0, 2.0]
+    lo = [[1e-30, 0.0, 0.0], [0.0, 0.0, 1e-30]]
+    hi = [[1e-30, 1.0, 0.0], [0.0, 1.0, 1e-30]]
+    left, right = endpoints(c, lo, hi, method)
+    np.testing.assert_allclose(left.y, [0.0, 1.0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(right.y, [1.0, 2.0], rtol=0, atol=1e-12)
+
+
 def test_unknown_method_names_the_valid_ones():
     with pytest.raises(ValueError, match="km, ekm, eiasc, exhaustive"):
         left_endpoint([0.0, 1.0], [[0.1, 0.2]], [[0.3, 0.4]], method="wm")
@@ -231,6 +247,8 @@ def problems(draw, max_m=40, max_n=50, sort=True):
     hi = rng.uniform(0.0, 1.0, (n, m)) * (rng.random((n, m)) < p_fire)
     if draw(st.booleans()):
         hi = np.round(hi, 1)  # repeated firing values
+    spread = draw(st.sampled_from([0.0, 0.0, 40.0]))
+    hi = hi * 10.0 ** rng.uniform(-spread, 0.0, (n, m))  # firing over 40 decades, like far Gaussian tails
     frac = rng.uniform(0.0, 1.0, (n, m))
     frac[rng.random((n, m)) < p_lo_zero] = 0.0
     frac[rng.random((n, m)) < p_equal] = 1.0

@@ -1,0 +1,47 @@
+"""Shared fixtures: text goldens with --update-goldens, the third-party reference folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN_DIR = ROOT / "tests" / "golden"
+RULES_DIR = ROOT / "rules"
+CASES_DIR = ROOT / "tests" / "cases"
+SHARED = ROOT.parent / "shared"
+CONFORMANCE = SHARED / "conformance"
+NO_SHARED = "../shared/conformance not found: third-party reference data sits only beside the CI checkout"
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-goldens", action="store_true", help="rewrite tests/golden/* from actual output")
+
+
+@pytest.fixture
+def golden(request):
+    """`golden(relpath, text)`: compare with tests/golden/relpath (a missing golden is written and fails)."""
+    update = request.config.getoption("--update-goldens")
+
+    def check(relpath: str, actual: str) -> None:
+        path = GOLDEN_DIR / relpath
+        if update:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(actual)
+        elif not path.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(actual)
+            pytest.fail(f"golden created, review and commit: {path}")
+        else:
+            assert actual == path.read_text(), f"{path} differs; re-run with --update-goldens and review the diff"
+
+    return check
+
+
+@pytest.fixture
+def conformance() -> Path:
+    """The third-party reference folder; skips with a clear reason in a clone without ../shared."""
+    if not CONFORMANCE.is_dir():
+        pytest.skip(NO_SHARED)
+    return CONFORMANCE
