@@ -43,7 +43,7 @@ def summary(console: Console, document: Document) -> None:
     n_rules = sum(len(c.rules()) for c in document.controllers)
     console.print(f"[bold green]ok[/] {escape(document.path)}: {len(document.controllers)} controller(s), "
                   f"{len(document.systems)} system(s), {n_vars} variables, {n_terms} terms, {n_rules} rules",
-                  highlight=False)
+                  highlight=False, soft_wrap=True)
     for c in document.controllers:
         console.print(f"\n[bold]controller {escape(c.name)}[/bold]  ({len(c.rules())} rules, "
                       f"and {c.settings.t_norm}, defuzzify {c.settings.defuzzifier}, reduce {c.settings.reducer})",
@@ -81,7 +81,8 @@ def summary(console: Console, document: Document) -> None:
 
 def explanation(console: Console, e: Explanation, title: str | None = None) -> None:
     """Memberships, firing rules and each output's reduction, as tables."""
-    console.print(f"[bold]{escape(title or e.controller)}[/bold] ({e.kind}) at "
+    name = f"{title}: controller {e.controller}" if title else f"controller {e.controller}"
+    console.print(f"[bold]{escape(name)}[/bold] ({e.kind}) at "
                   + ", ".join(f"{k}={v:g}" for k, v in e.inputs.items()), highlight=False)
     members = Table("variable", "term", "mu_lo", "mu_hi", title="memberships", title_justify="left")
     for var, terms in e.memberships.items():

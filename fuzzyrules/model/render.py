@@ -31,6 +31,38 @@ def _num(v: float) -> str:
     return f"{v:.6g}"
 
 
+def render_shape(shape) -> str:
+    """`triangle(0, 175, 350)`, with `height: h` when it is not 1; a crisp value as a number."""
+    if shape.kind == "constant":
+        return _num(shape.value)
+    params = shape.params()
+    height = params.pop("height", 1.0)
+    args = [_num(v) for v in params.values()] + ([f"height: {_num(height)}"] if height != 1.0 else [])
+    return f"{shape.kind}({', '.join(args)})"
+
+
+def render_fou(fou) -> str:
+    """The footprint clause of a term, as written in the language."""
+    if fou.kind == "interval":
+        return f"[{_num(fou.lo)}, {_num(fou.hi)}]"
+    if fou.kind == "width":
+        return f"fou width x[{_num(fou.lo)}, {_num(fou.hi)}]"
+    if fou.kind in ("sigma", "mean"):
+        return f"fou {fou.kind} [{_num(fou.lo)}, {_num(fou.hi)}]"
+    if fou.kind == "lower":
+        lag = _num(fou.lag[0]) if fou.lag[0] == fou.lag[1] else f"[{_num(fou.lag[0])}, {_num(fou.lag[1])}]"
+        return f"fou lower scale {_num(fou.scale)} lag {lag}"
+    return f"fou lower {render_shape(fou.lower)} upper {render_shape(fou.upper)}"
+
+
+def render_term(term) -> str:
+    """`name = shape [fou ...]`; an interval consequent as `name = [lo, hi]`."""
+    if term.fou is not None and term.fou.kind == "interval":
+        return f"{term.name} = {render_fou(term.fou)}"
+    fou = f" {render_fou(term.fou)}" if term.fou is not None else ""
+    return f"{term.name} = {render_shape(term.shape)}{fou}"
+
+
 def render_variable(v: Variable) -> str:
     """`name [lo, hi] unit: term term ...`."""
     unit = f" {v.unit}" if v.unit else ""
@@ -69,8 +101,9 @@ def render_controller(c: Controller) -> str:
         lines.append("  when no rule fires: error")
     else:
         lines.append("  when no rule fires: " + ", ".join(f"{v.variable.name} = {_num(v.value)}" for v in c.no_fire.values))
-    lines += [f"  input  {render_variable(v)}" for v in c.inputs]
-    lines += [f"  output {render_variable(v)}" for v in c.outputs]
+    for v in (*c.inputs, *c.outputs):
+        lines.append(f"  {v.role:<6} {render_variable(v)}")
+        lines += [f"    {render_term(t)}" for t in v.terms]
     lines.append(f"  rules: {len(c.rules())}")
     for source in c.body:
         if source.kind == "table":

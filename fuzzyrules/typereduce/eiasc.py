@@ -1,12 +1,12 @@
 """Enhanced iterative algorithm with stop condition (EIASC, Wu & Nie 2011) for the left endpoint.
 
-Starting from all lower firing, ``a = sum(c w_lo)``, ``b = sum(w_lo)``, the items are switched to their upper firing
-one at a time in ascending order of ``c``:
+Starting from all lower firing, ``a = sum(c w_lo)``, ``b = sum(w_lo)``, the items are switched to their upper
+firing one at a time in ascending order of ``c``:
 
     L <- L + 1,  a <- a + c_L (w_hi_L - w_lo_L),  b <- b + (w_hi_L - w_lo_L),  y_l = a / b,
 
-until ``y_l <= c_{L+1}``. The right endpoint is the same loop on the mirrored problem (``reduce.py``), which is
-Wu & Nie's right-hand loop run from ``R = M`` downwards.
+until ``y_l <= c_{L+1}``. The right endpoint is the same loop on the mirrored problem (``reduce.py``), which
+is Wu & Nie's right-hand loop run from ``R = M`` downwards.
 """
 
 from __future__ import annotations

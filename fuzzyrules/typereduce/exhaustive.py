@@ -5,8 +5,8 @@ For the left endpoint (c sorted ascending)
     y_l = min_k (P_hi[k] + S_lo[k]) / (Q_hi[k] + T_lo[k]),
 
 with prefix sums ``P_hi[k] = sum_{i<k} c_i w_hi_i``, ``Q_hi[k] = sum_{i<k} w_hi_i`` and suffix sums
-``S_lo[k] = sum_{i>=k} c_i w_lo_i``, ``T_lo[k] = sum_{i>=k} w_lo_i``. Switch counts with a zero denominator are
-skipped. The cost is O(N M) time and memory, with no iteration.
+``S_lo[k] = sum_{i>=k} c_i w_lo_i``, ``T_lo[k] = sum_{i>=k} w_lo_i``. Switch counts with a zero denominator
+are skipped. The cost is O(N M) time and memory, with no iteration.
 """
 
 from __future__ import annotations
@@ -37,8 +37,8 @@ def exhaustive_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, righ
         right: unused.
 
     Returns:
-        ``(k, iterations)``: (N,) switch counts in ``0..M`` (the smallest ``k`` among exact floating-point ties of
-        the minimum) and (N,) zeros.
+        ``(k, iterations)``: (N,) switch counts in ``0..M`` (the smallest ``k`` among exact floating-point
+        ties of the minimum) and (N,) zeros.
     """
     del right
     num = _prefix(w_hi * c) + _suffix(w_lo * c)

@@ -5,9 +5,10 @@ Every function here solves the *left* problem on consequents sorted ascending:
     y_l = min_{w_i in [w_lo_i, w_hi_i]} sum(c_i w_i) / sum(w_i),
 
 reached at ``w_i = w_hi_i`` for the first ``k`` items and ``w_lo_i`` for the rest (paper eqs. 5-9 with the
-PAPER-NOTES 3.1 corrections). The right endpoint is solved by the dispatcher in ``reduce.py`` as the mirrored left
-problem ``-y_l(-c[::-1])``. The search functions return only the switch count ``k`` and an iteration count; the
-dispatcher evaluates ``y`` from ``k`` with :func:`switched_mean`, so all methods report ``y`` the same way.
+PAPER-NOTES 3.1 corrections). The right endpoint is solved by the dispatcher in ``reduce.py`` as the mirrored
+left problem ``-y_l(-c[::-1])``. The search functions return only the switch count ``k`` and an iteration
+count; the dispatcher evaluates ``y`` from ``k`` with :func:`switched_mean`, so all methods report ``y`` the
+same way.
 
 The search functions assume every row has some upper firing (``any(w_hi > 0)``): rows where nothing fires are
 removed by the dispatcher beforehand.
@@ -34,7 +35,7 @@ def weighted_mean(c: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 
 def switched_mean(c: np.ndarray, w_first: np.ndarray, w_rest: np.ndarray, k: np.ndarray) -> np.ndarray:
-    """Weighted mean with items ``0..k-1`` weighted by ``w_first`` and items ``k..M-1`` by ``w_rest`` (eqs. 8-9).
+    """Mean with items ``0..k-1`` weighted by ``w_first``, items ``k..M-1`` by ``w_rest`` (eqs. 8-9).
 
     Args:
         c: (M,) consequent centres.
@@ -52,10 +53,10 @@ def switched_mean(c: np.ndarray, w_first: np.ndarray, w_rest: np.ndarray, k: np.
 def switch_bounds(w_hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Range ``[k_min, k_max]`` of switch counts searched for the left endpoint.
 
-    The paper searches ``1 <= k <= M-1``. Two corrections keep the denominator of eq. 9 positive: with ``f`` the
-    first item whose upper firing is positive, ``k >= f+1`` (so item ``f`` takes ``w_hi``), and ``k = M`` is allowed
-    when only the last item fires. Neither loses the optimum: items before ``f`` weigh nothing either way, and the
-    smallest firing consequent can only pull the minimum down.
+    The paper searches ``1 <= k <= M-1``. Two corrections keep the denominator of eq. 9 positive: with ``f``
+    the first item whose upper firing is positive, ``k >= f+1`` (so item ``f`` takes ``w_hi``), and ``k = M``
+    is allowed when only the last item fires. Neither loses the optimum: items before ``f`` weigh nothing
+    either way, and the smallest firing consequent can only pull the minimum down.
 
     Args:
         w_hi: (N, M) upper firing, every row with some positive entry.
@@ -68,15 +69,17 @@ def switch_bounds(w_hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return k_min, np.maximum(m - 1, k_min)
 
 
-def _iterate(c: np.ndarray, y: np.ndarray, k: np.ndarray, evaluate, weights, k_min: np.ndarray, k_max: np.ndarray):
+def _iterate(
+    c: np.ndarray, y: np.ndarray, k: np.ndarray, evaluate, weights, k_min: np.ndarray, k_max: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Shared KM/EKM loop: relocate k from the current y until k stops changing (step 5, exact and finite).
 
-    Step 2 finds ``k`` with ``c_k <= y <= c_{k+1}`` as the count of ``c <= y``: every item with ``c_i <= y`` takes
-    ``w_hi``, which keeps the denominator positive under ties. Where some ``c_i`` is within rounding of ``fl(y)``
-    the comparison is made exactly instead, from the sign of ``sum_j (c_i - c_j) w_j = (c_i - y) sum_j w_j``: the
-    items with ``c_j = c_i`` drop out of that sum, so an item that dominates the denominator can no longer round
-    ``y`` onto its own ``c`` and hide on which side the others pull (a false fixed point, or a 2-cycle, with
-    firing strengths spread over more than 1e16).
+    Step 2 finds ``k`` with ``c_k <= y <= c_{k+1}`` as the count of ``c <= y``: every item with ``c_i <= y``
+    takes ``w_hi``, which keeps the denominator positive under ties. Where some ``c_i`` is within rounding of
+    ``fl(y)`` the comparison is made exactly instead, from the sign of ``sum_j (c_i - c_j) w_j = (c_i - y)
+    sum_j w_j``: the items with ``c_j = c_i`` drop out of that sum, so an item that dominates the denominator
+    can no longer round ``y`` onto its own ``c`` and hide on which side the others pull (a false fixed point,
+    or a 2-cycle, with firing strengths spread over more than 1e16).
 
     Args:
         c: (M,) sorted ascending.
@@ -116,7 +119,7 @@ def _iterate(c: np.ndarray, y: np.ndarray, k: np.ndarray, evaluate, weights, k_m
 
 
 def _switched_weights(w_lo: np.ndarray, w_hi: np.ndarray):
-    """``weights(rows, k_rows)`` for :func:`_iterate`: eq. 8 weights, or KM's initial midpoints where k = -1."""
+    """``weights(rows, k_rows)`` for :func:`_iterate`: eq. 8 weights, KM's initial midpoints where k = -1."""
 
     def weights(rows: np.ndarray, k_rows: np.ndarray) -> np.ndarray:
         lead = np.arange(w_hi.shape[1]) < k_rows[:, None]
@@ -142,15 +145,18 @@ def km_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bool 
         right: unused (KM starts the same way for both endpoints).
 
     Returns:
-        ``(k, iterations)``: (N,) switch counts and (N,) number of switch-point searches (>= 2, the last confirms).
+        ``(k, iterations)``: (N,) switch counts and (N,) number of switch-point searches (>= 2, the last
+            confirms).
     """
     del right
     k_min, k_max = switch_bounds(w_hi)
     y = weighted_mean(c, 0.5 * (w_lo + w_hi))
     k = np.full(y.shape[0], -1, dtype=np.int64)
-    return _iterate(
-        c, y, k, lambda rows, kr: switched_mean(c, w_hi[rows], w_lo[rows], kr), _switched_weights(w_lo, w_hi), k_min, k_max
-    )
+
+    def evaluate(rows: np.ndarray, kr: np.ndarray) -> np.ndarray:
+        return switched_mean(c, w_hi[rows], w_lo[rows], kr)
+
+    return _iterate(c, y, k, evaluate, _switched_weights(w_lo, w_hi), k_min, k_max)
 
 
 def ekm_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bool = False):
@@ -177,7 +183,7 @@ def ekm_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bool
     d = w_hi - w_lo
     zero = np.zeros((d.shape[0], 1))
     # Prefix sums telescope the incremental update a' = a + sum_{k..k'} c (w_hi - w_lo) against a fixed base,
-    # so no rounding drifts over the iterations and b stays a sum of nonnegative terms (positive for k >= k_min).
+    # so no rounding drifts over the iterations, and b stays a sum of nonnegative terms (> 0 for k >= k_min).
     p = np.concatenate([zero, np.cumsum(d * c, axis=-1)], axis=-1)
     q = np.concatenate([zero, np.cumsum(d, axis=-1)], axis=-1)
     a0 = (w_lo * c).sum(axis=-1)

@@ -10,11 +10,11 @@ Switch convention (all methods), with ``c`` sorted ascending and ``k = Endpoint.
 * y_l: items ``0..k-1`` take ``w_hi`` and items ``k..M-1`` take ``w_lo`` (``k`` is the paper's L, 1-based);
 * y_r: items ``0..k-1`` take ``w_lo`` and items ``k..M-1`` take ``w_hi`` (``k`` is the paper's R, 1-based).
 
-``y`` is always evaluated from ``switch`` by the same weighted mean, so recomputing it from the convention gives
-``y`` back. Where several ``k`` reach the optimum (ties in ``c``, zero-width intervals, items that never fire) any
-of them may be returned: KM, EKM and EIASC stay in ``1..M-1`` unless that range has a zero denominator, the
-exhaustive oracle returns the smallest ``k`` (for y_l) of the tied floating-point values. Rows where nothing
-fires (``sum(w_hi) == 0``) give ``y = nan``, ``switch = -1``, ``iterations = 0``.
+``y`` is always evaluated from ``switch`` by the same weighted mean, so recomputing it from the convention
+gives ``y`` back. Where several ``k`` reach the optimum (ties in ``c``, zero-width intervals, items that never
+fire) any of them may be returned: KM, EKM and EIASC stay in ``1..M-1`` unless that range has a zero
+denominator, the exhaustive oracle returns the smallest ``k`` (for y_l) of the tied floating-point values.
+Rows where nothing fires (``sum(w_hi) == 0``) give ``y = nan``, ``switch = -1``, ``iterations = 0``.
 """
 
 from __future__ import annotations
@@ -60,9 +60,9 @@ class Endpoint:
 class Interval:
     """Type-reduced interval ``[y_l, y_r]`` of a batch, from consequents in arbitrary order.
 
-    ``left.switch`` counts positions in ``left_order`` (the stable argsort of ``c_lo``): for y_l the original items
-    ``left_order[:k]`` take ``w_hi``. Likewise for y_r the items ``right_order[:k]`` (stable argsort of ``c_hi``)
-    take ``w_lo``. :meth:`upper_masks` gives both as boolean masks over the original items.
+    ``left.switch`` counts positions in ``left_order`` (the stable argsort of ``c_lo``): for y_l the original
+    items ``left_order[:k]`` take ``w_hi``. Likewise for y_r the items ``right_order[:k]`` (stable argsort of
+    ``c_hi``) take ``w_lo``. :meth:`upper_masks` gives both as boolean masks over the original items.
     """
 
     y_l: np.ndarray
@@ -107,7 +107,7 @@ def _check(c, w_lo, w_hi, method: str) -> tuple[np.ndarray, np.ndarray, np.ndarr
     if not (np.all(np.isfinite(c)) and np.all(np.diff(c) >= 0)):
         raise ValueError("expected a finite c sorted ascending, but got an unsorted or non-finite c")
     if not (np.all(w_lo >= 0) and np.all(w_lo <= w_hi) and np.all(np.isfinite(w_hi))):
-        raise ValueError("expected finite firing intervals with 0 <= w_lo <= w_hi, but got a violation or nan")
+        raise ValueError("expected finite firing intervals with 0 <= w_lo <= w_hi, but got a violation")
     return c, w_lo, w_hi
 
 
