@@ -53,8 +53,8 @@ def test_check_reports_located_error_with_caret_and_hint(bad_file):
     assert f"{bad_file}:5:21: error: unknown term 'naer' for variable 'front'" in result.output
     assert "if front is naer then turn is left" in result.output
     lines = result.output.splitlines()
-    caret = next(line for line in lines if "^^^^" in line)
-    source = next(line for line in lines if "if front is naer" in line)
+    at = next(i for i, line in enumerate(lines) if "if front is naer" in line)
+    source, caret = lines[at], lines[at + 1]
     assert caret.index("^") == source.index("naer")
     assert "did you mean" in result.output
 

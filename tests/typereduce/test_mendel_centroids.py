@@ -30,7 +30,7 @@ def _rows() -> list:
     return [pytest.param(row, id=f"m{row['m1']}-{row['m2']}") for row in rows]
 
 
-def uncertain_mean_gaussian(x: np.ndarray, m1: float, m2: float, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+def uncertain_mean_gaussian(x: np.ndarray, m1: float, m2: float, sigma: float):
     """(LMF, UMF) of a Gaussian with uncertain mean in [m1, m2], as the README defines them."""
     g1 = np.exp(-0.5 * ((x - m1) / sigma) ** 2)
     g2 = np.exp(-0.5 * ((x - m2) / sigma) ** 2)
@@ -42,7 +42,9 @@ def uncertain_mean_gaussian(x: np.ndarray, m1: float, m2: float, sigma: float) -
 @pytest.mark.parametrize("row", _rows())
 def test_mendel_example_9_4(row, method):
     if row is None:
-        pytest.skip("../shared/conformance not found: third-party reference data is only beside the CI checkout")
+        pytest.skip(
+            "../shared/conformance not found: third-party reference data is only beside the CI checkout"
+        )
     x = np.linspace(float(row["x_min"]), float(row["x_max"]), int(row["n_points"]))
     lmf, umf = uncertain_mean_gaussian(x, float(row["m1"]), float(row["m2"]), float(row["sigma"]))
     iv = centroid_interval(x, lmf, umf, method)

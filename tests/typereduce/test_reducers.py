@@ -37,14 +37,14 @@ def atol_for(c) -> float:
     return 1e-12 * max(1.0, float(np.max(np.abs(c))))
 
 
-# ---------------------------------------------------------------------------------------------------------------
+# ----------------------------------------------------------------------------------------------------------
 # hand-computed cases
 
 
 @pytest.mark.parametrize("method", ALL)
 def test_two_items_by_hand(method):
     # c = [1, 3], w_lo = [0.2, 0.4], w_hi = [0.6, 0.8]
-    # y_l: k=0 -> (0.2 + 1.2)/0.6 = 2.333, k=1 -> (1*0.6 + 3*0.4)/(0.6 + 0.4) = 1.8, k=2 -> (0.6 + 2.4)/1.4 = 2.143
+    # y_l: k=1 -> (1*0.6 + 3*0.4)/(0.6 + 0.4) = 1.8; k=0 -> (0.2 + 1.2)/0.6 = 2.333; k=2 -> (0.6 + 2.4)/1.4 = 2.143
     # y_r: k=1 (item 0 lower, item 1 upper) -> (1*0.2 + 3*0.8)/(0.2 + 0.8) = 2.6, the others 2.143 and 2.333
     left, right = endpoints([1.0, 3.0], [0.2, 0.4], [0.6, 0.8], method)
     assert left.y[0] == pytest.approx(1.8, abs=1e-12)
@@ -155,8 +155,8 @@ def test_zero_width_equals_type1_by_hand(method):
 def test_dominant_item_does_not_hide_the_optimum(method):
     # Row 0: c = [0, 1, 2], w_lo = [1e-30, 0, 0], w_hi = [1e-30, 1, 0].
     #   y_l: item 1 at its lower firing 0 leaves item 0 alone -> y_l = 0 exactly.
-    #   The KM start y' = 0.5/(0.5 + 1e-30) rounds to 1.0 = c_1, and with item 1 upper y'' = 1/(1 + 1e-30) rounds
-    #   to 1.0 again: comparing c_k <= fl(y) naively stops there, at 1 instead of 0.
+    #   The KM start y' = 0.5/(0.5 + 1e-30) rounds to 1.0 = c_1, and with item 1 upper y'' = 1/(1 + 1e-30)
+    #   rounds to 1.0 again: comparing c_k <= fl(y) naively stops there, at 1 instead of 0.
     #   y_r: item 1 upper -> 1/(1 + 1e-30) = 1 - 1e-30, i.e. 1.0 in floating point.
     # Row 1 is its mirror image: y_l = 1 + 1e-30 -> 1.0, y_r = 2.
     c = [0.0, 1.0, 2.0]
@@ -223,7 +223,7 @@ def test_centroid_interval_of_symmetric_set_is_symmetric():
         assert iv.y[0] == pytest.approx(0.0, abs=1e-12)
 
 
-# ---------------------------------------------------------------------------------------------------------------
+# ----------------------------------------------------------------------------------------------------------
 # random problems
 
 
@@ -383,7 +383,7 @@ def test_batch_rows_are_independent():
             assert one_l.switch[0] == left.switch[row] and one_r.switch[0] == right.switch[row]
 
 
-# ---------------------------------------------------------------------------------------------------------------
+# ----------------------------------------------------------------------------------------------------------
 # third-party oracle
 
 
