@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -39,9 +40,16 @@ def golden(request):
     return check
 
 
-@pytest.fixture
-def conformance() -> Path:
-    """The third-party reference folder; skips with a clear reason in a clone without ../shared."""
+def require_conformance() -> Path:
+    """The third-party reference folder: skipped in a user's clone without ../shared, a failure in CI."""
     if not CONFORMANCE.is_dir():
+        if os.environ.get("CI"):
+            pytest.fail(f"CI must run the conformance tests, but {CONFORMANCE} is missing")
         pytest.skip(NO_SHARED)
     return CONFORMANCE
+
+
+@pytest.fixture
+def conformance() -> Path:
+    """The third-party reference folder (see `require_conformance`)."""
+    return require_conformance()

@@ -12,9 +12,11 @@ Switch convention (all methods), with ``c`` sorted ascending and ``k = Endpoint.
 
 ``y`` is always evaluated from ``switch`` by the same weighted mean, so recomputing it from the convention
 gives ``y`` back. Where several ``k`` reach the optimum (ties in ``c``, zero-width intervals, items that never
-fire) any of them may be returned: KM, EKM and EIASC stay in ``1..M-1`` unless that range has a zero
-denominator, the exhaustive oracle returns the smallest ``k`` (for y_l) of the tied floating-point values.
-Rows where nothing fires (``sum(w_hi) == 0``) give ``y = nan``, ``switch = -1``, ``iterations = 0``.
+fire) any of them may be returned. For M >= 2, KM, EKM and EIASC keep ``k`` in the paper's ``1..M-1`` unless
+only the last (for y_l) or first (for y_r) item fires, which forces ``k = M`` (``k = 0``); for M = 1 they give
+``k = 1`` (y_l) and ``k = 0`` (y_r), the item at ``w_hi`` in both. The exhaustive oracle searches ``0..M`` and
+returns the smallest y_l switch among exactly tied floating-point values (the largest for y_r). Rows where
+nothing fires (``sum(w_hi) == 0``) give ``y = nan``, ``switch = -1``, ``iterations = 0``.
 """
 
 from __future__ import annotations

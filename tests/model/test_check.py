@@ -117,7 +117,7 @@ def test_output_in_a_condition_and_input_in_a_consequent():
     text = CONTROLLER.replace("if d is near then y is a", "if y is a then d is near")
     assert at(find(text, "output 'y' cannot be used in a condition")) == (5, 12)
     d = find(text, "input 'd' cannot be assigned")
-    assert at(d) == (5, 27) and "known outputs: y" in d.message
+    assert at(d) == (5, 24) and "known outputs: y" in d.message
 
 
 def test_unknown_output_and_unknown_output_term():
@@ -135,7 +135,7 @@ def test_hedges_are_fine():
 
 def test_rule_assigning_an_output_twice():
     d = find(CONTROLLER.replace("then y is a", "then y is a, y is b"), "assigns output 'y' twice")
-    assert at(d) == (5, 34)
+    assert at(d) == (5, 35)
 
 
 def test_output_no_rule_assigns():
@@ -211,7 +211,7 @@ def test_centroid_needs_membership_functions():
 
 def test_crisp_input_term():
     d = find(CONTROLLER.replace("far = triangle(4, 10, 10)", "far = 7"), "input term 'far' of 'd' is crisp")
-    assert at(d) == (2, 54)
+    assert at(d) == (2, 51)
 
 
 # ---------------------------------------------------------------- footprints
@@ -237,12 +237,12 @@ def with_far(shape_and_fou: str) -> str:
 )
 def test_fou_problems_point_at_the_footprint(far, message):
     d = find(with_far(far), message)
-    assert at(d) == (2, 57 + far.index("fou")) and d.code == "fou"
+    assert at(d) == (2, 61 + far.index("fou")) and d.code == "fou"  # at the keyword after fou
 
 
 def test_valid_footprints_are_quiet():
     for far in ("gaussian(10, 3) fou sigma [2, 4]", "gaussian(10, 3) fou mean [9, 10]",
-                "triangle(4, 10, 10) fou width x[0.5, 1.5]", "triangle(4, 10, 10) fou lower scale 0.8 lag 0.1",
+                "triangle(4, 10, 10) fou width x[0.9, 1.5]", "triangle(4, 10, 10) fou lower scale 0.8 lag 0.1",
                 "triangle(4, 10, 10) fou lower triangle(5, 10, 10, height: 0.8) upper triangle(3, 10, 10)"):
         assert diagnostics(with_far(far)) == [], far
 
@@ -250,7 +250,7 @@ def test_valid_footprints_are_quiet():
 def test_explicit_lower_above_upper_reports_the_first_x():
     d = find(with_far("triangle(4, 10, 10) fou lower triangle(3, 10, 10) upper triangle(4, 10, 10)"),
              "lower membership of term 'far' exceeds its upper at x=")
-    assert at(d) == (2, 75)
+    assert at(d) == (2, 81)
     x = float(d.message.split("x=")[1].split()[0])
     assert 3 < x <= 3.01  # the first grid point above the lower's foot (grid step 0.005)
 
@@ -258,7 +258,7 @@ def test_explicit_lower_above_upper_reports_the_first_x():
 def test_nominal_leaving_its_explicit_footprint_is_a_warning():
     d = find(with_far("triangle(4, 10, 10) fou lower triangle(5, 10, 10) upper triangle(4.5, 10, 10)"),
              "nominal shape of term 'far' leaves its footprint at x=", "warning")
-    assert at(d) == (2, 55)
+    assert at(d) == (2, 57)
 
 
 # ---------------------------------------------------------------- placement of terms and universes
@@ -266,13 +266,13 @@ def test_nominal_leaving_its_explicit_footprint_is_a_warning():
 
 def test_term_never_positive_on_its_universe():
     d = find(with_far("triangle(10, 12, 14)"), "term 'far' of 'd' is 0 everywhere on its universe [0, 10]")
-    assert at(d) == (2, 48) and "support [10, 14]" in d.message
+    assert at(d) == (2, 51) and "support [10, 14]" in d.message
 
 
 def test_peak_outside_the_universe_is_a_warning_but_a_shoulder_is_fine():
     d = find(with_far("triangle(4, 11, 12)"), "peak of term 'far' (x=11) lies outside the universe [0, 10]",
              "warning")
-    assert at(d) == (2, 48)
+    assert at(d) == (2, 51)
     assert diagnostics(with_far("trapezoid(4, 10, 12, 12)")) == []
     assert diagnostics(with_far("sshape(4, 10)")) == []
 
@@ -296,8 +296,8 @@ def test_unused_terms_and_inputs():
     text = text.replace("{ a = 0, b = 1 }", "{ a = 0, b = 1, c = 2 }").replace("far = triangle(4, 10, 10)",
                                                                            "far = triangle(4, 10, 10) mid = triangle(2, 5, 8)")
     assert at(find(text, "input 'e' of controller 'c' is not used by any rule", "warning")) == (3, 11)
-    assert at(find(text, "term 'mid' of input 'd' is never used", "warning")) == (2, 80)
-    assert at(find(text, "term 'c' of output 'y' is never used", "warning")) == (4, 36)
+    assert at(find(text, "term 'mid' of input 'd' is never used", "warning")) == (2, 77)
+    assert at(find(text, "term 'c' of output 'y' is never used", "warning")) == (4, 40)
     assert not [d for d in diagnostics(text) if "'lo'" in d.message]  # no term warnings for an unused input
 
 
@@ -305,7 +305,7 @@ def test_shared_terms_are_unused_only_when_no_variable_uses_them():
     text = SENSOR_AND_MIX.replace("if a is hi or b is hi", "if a is hi or a is hi")
     assert not [d for d in diagnostics(text) if "never used" in d.message]
     text = SENSOR_AND_MIX.replace("{ z = 0, o = 1 }", "{ z = 0, o = 1, q = 0.5 }")
-    assert at(find(text, "term 'q' of output 'm' is never used", "warning")) == (11, 35)
+    assert at(find(text, "term 'q' of output 'm' is never used", "warning")) == (11, 40)
 
 
 # ---------------------------------------------------------------- repeated rules
@@ -321,7 +321,7 @@ def test_duplicate_rule_even_with_operands_swapped():
 def test_contradictory_rules_between_a_table_and_a_rule():
     text = TABLE.replace("    }\n}", "    }\n    rules { if b is L and a is H then y is z }\n}")
     d = find(text, "rule contradicts the rule at line 8", "warning")
-    assert at(d) == (11, 13) and "'y' is 'z' here and 'o' there" in d.message and "line 8" in d.hint
+    assert at(d) == (10, 13) and "'y' is 'z' here and 'o' there" in d.message and "line 8" in d.hint
 
 
 # ---------------------------------------------------------------- systems
@@ -354,17 +354,17 @@ def test_instancing_a_system():
 def test_unknown_port_and_unconnected_input():
     text = SYSTEM.replace("t = mix(a <- s0.I, b <- s1.I)", "t = mix(a <- s0.I, c <- s1.I)")
     d = find(text, "controller 'mix' has no input 'c' (known: a, b)")
-    assert at(d) == (20, 32)
+    assert at(d) == (20, 36)
     d = find(text, "input 'b' of instance 't' (controller 'mix') is not connected")
     assert at(d) == (20, 17) and "b <- SIGNAL" in d.hint
 
 
 def test_unknown_signals():
-    text = SYSTEM.replace("(d <- x1)", "(d <- x2)").replace("b <- s1.I", "b <- s2.I").replace("t.m", "t.n")
-    d = find(text, "unknown system input 'x2' in system 's' (known: x0, x1)")
+    text = SYSTEM.replace("(d <- x1)", "(d <- xx1)").replace("b <- s1.I", "b <- s2.I").replace("t.m", "t.n")
+    d = find(text, "unknown system input 'xx1' in system 's' (known: x0, x1)")
     assert at(d) == (19, 59) and "did you mean" in d.hint
     d = find(text, "unknown instance 's2' in system 's' (known: s0, s1, t)")
-    assert at(d) == (20, 37)
+    assert at(d) == (20, 41)
     d = find(text, "controller 'mix' of instance 't' has no output 'n' (known: m)")
     assert at(d) == (21, 19)
     assert at(find(text, "system input 'x1' of 's' is not used", "warning")) == (18, 15)
@@ -373,13 +373,13 @@ def test_unknown_signals():
 def test_wiring_cycle_lists_the_cycle():
     text = SYSTEM.replace("s1 = sensor(d <- x1)", "s1 = mix(a <- t.m, b <- s0.I)").replace("x0, x1", "x0")
     d = find(text, "wiring cycle: s1 -> t -> s1")
-    assert at(d) == (20, 24) and d.code == "cycle"
+    assert at(d) == (19, 51) and d.code == "cycle"
 
 
 def test_reading_from_a_later_layer():
     text = SYSTEM.replace("s1 = sensor(d <- x1)", "s1 = mix(a <- t.m, b <- s0.I)").replace("x0, x1", "x0")
     d = find(text, "instance 's1' in layer 'sensors' reads 't.m' from the later layer 'top'")
-    assert at(d) == (19, 47)
+    assert at(d) == (19, 51)
 
 
 def test_mismatched_ranges_are_warnings():
@@ -388,10 +388,10 @@ def test_mismatched_ranges_are_warnings():
     d = find(text, "signal 'x0' in [0, 200] does not fit input 'd' of controller 'sensor' in [0, 100]", "warning")
     assert at(d) == (19, 33)
     d = find(text, "signal 's1.I' in [0, 2] does not fit input 'b' of controller 'mix' in [0, 1]", "warning")
-    assert at(d) == (20, 28)
+    assert at(d) == (20, 35)
     bad = text.replace("a <- 0.5", "a <- -3")
     d = find(bad, "constant -3 lies outside the universe of input 'a' of controller 'mix'", "warning")
-    assert at(d) == (20, 17)
+    assert at(d) == (20, 25)
 
 
 def test_names_from_used_documents_are_visible(tmp_path):

@@ -44,7 +44,7 @@ def atol_for(c) -> float:
 @pytest.mark.parametrize("method", ALL)
 def test_two_items_by_hand(method):
     # c = [1, 3], w_lo = [0.2, 0.4], w_hi = [0.6, 0.8]
-    # y_l: k=1 -> (1*0.6 + 3*0.4)/(0.6 + 0.4) = 1.8; k=0 -> (0.2 + 1.2)/0.6 = 2.333; k=2 -> (0.6 + 2.4)/1.4 = 2.143
+    # y_l: k=1 -> (1*0.6 + 3*0.4)/(0.6 + 0.4) = 1.8 (k=0: 1.4/0.6 = 2.333, k=2: 3.0/1.4 = 2.143)
     # y_r: k=1 (item 0 lower, item 1 upper) -> (1*0.2 + 3*0.8)/(0.2 + 0.8) = 2.6, the others 2.143 and 2.333
     left, right = endpoints([1.0, 3.0], [0.2, 0.4], [0.6, 0.8], method)
     assert left.y[0] == pytest.approx(1.8, abs=1e-12)
@@ -312,11 +312,10 @@ def vertex_brute_force(c_lo, c_hi, lo, hi):
 
 
 @PROPERTY
-@given(problems(max_m=8, max_n=3, sort=False), st.sampled_from([0.0, 0.1, 1.0]))
-def test_vertex_brute_force_oracle(problem, width):
+@given(problems(max_m=8, max_n=3, sort=False), st.lists(st.sampled_from([0.0, 0.1, 1.0]), min_size=8, max_size=8))
+def test_vertex_brute_force_oracle(problem, widths):
     c_lo, lo, hi = problem
-    rng = np.random.default_rng(int(abs(c_lo).sum() * 1000) % 2**32)
-    c_hi = c_lo + width * rng.integers(0, 3, c_lo.size) * max(1.0, float(np.abs(c_lo).max()))
+    c_hi = c_lo + np.array(widths[: c_lo.size]) * max(1.0, float(np.abs(c_lo).max()))
     atol = atol_for(c_hi)
     for method in ALL:
         iv = reduce_interval(c_lo, c_hi, lo, hi, method)
