@@ -7,7 +7,7 @@ from pathlib import Path
 
 from fuzzyrules.dsl.parser import parse_text
 from fuzzyrules.dsl.transformer import transform
-from fuzzyrules.errors import Diagnostic, FuzzyRulesError, ModelError, error, sort_diagnostics
+from fuzzyrules.errors import Diagnostic, DslSyntaxError, FuzzyRulesError, ModelError, error, sort_diagnostics
 from fuzzyrules.model.document import Document
 
 MAX_SOURCE_BYTES = 8 * 1024 * 1024
@@ -26,6 +26,13 @@ class Loaded:
     def ok(self) -> bool:
         """True when no diagnostic is an error."""
         return self.document is not None and not any(d.severity == "error" for d in self.diagnostics)
+
+    def raise_for_errors(self) -> Document:
+        """The document, or `DslSyntaxError` / `ModelError` carrying every diagnostic."""
+        if self.ok:
+            return self.document
+        syntax = any(d.code == "syntax" for d in self.diagnostics)
+        raise (DslSyntaxError if syntax else ModelError)(self.diagnostics, self.sources)
 
 
 def _read_text(path: Path) -> tuple[str | None, Diagnostic | None]:
@@ -83,15 +90,9 @@ def read(path: str | Path, *, check: bool = True) -> Loaded:
 
 def load(path: str | Path) -> Document:
     """Parse and check a `.rules` file; raises `FuzzyRulesError` (with every diagnostic) on any error."""
-    loaded = read(path)
-    if not loaded.ok:
-        raise ModelError(loaded.diagnostics, loaded.sources)
-    return loaded.document
+    return read(path).raise_for_errors()
 
 
 def loads(text: str, path: str = "<text>") -> Document:
     """Like `load`, from a string."""
-    loaded = read_text(text, path)
-    if not loaded.ok:
-        raise ModelError(loaded.diagnostics, loaded.sources)
-    return loaded.document
+    return read_text(text, path).raise_for_errors()
