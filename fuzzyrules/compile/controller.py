@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzyrules.compile.antecedent import Antecedents
-from fuzzyrules.compile.fou import consequent_interval, interval_pair, nominal
+from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
 from fuzzyrules.compile.inputs import prepare_inputs
 from fuzzyrules.compile.operators import S_NORMS, T_NORMS, reduce_norm
 from fuzzyrules.errors import CompileError, EvaluationError, error
@@ -38,7 +38,10 @@ class OutputPlan:
 
     name: str
     terms: tuple[str, ...]
-    assign: np.ndarray  # (R, K) 1 where rule r concludes term k
+    rule_term: np.ndarray  # (R,) the term each rule concludes for this output, -1 if none
+    rule_order: np.ndarray  # rules concluding this output, grouped by term
+    group_starts: np.ndarray  # where each used term's group starts in rule_order
+    group_terms: np.ndarray  # the used terms, in group order
     c_lo: np.ndarray  # (K,) consequent centroid interval (T1: c_lo is c_hi)
     c_hi: np.ndarray
     order_lo: np.ndarray  # argsort of c_lo, c_hi (KM needs sorted consequents)
@@ -51,14 +54,18 @@ class OutputPlan:
 
 @dataclass(frozen=True)
 class OutputTrace:
-    """What one output's reduction did for one input point (see `ControllerEvaluator.explain`)."""
+    """What one output's reduction did for one input point (see `ControllerEvaluator.explain`).
+
+    `items` are the consequents that fire (upper firing > 0), their firing summed over the rules that
+    share them; the switch points are None for T1.
+    """
 
     y_l: float
     y_r: float
     y: float
-    items: tuple[tuple[str, float, float, float, float], ...]  # (term, c_lo, c_hi, F_lo, F_hi)
-    switch_left: int | None  # L: items[0..L-1] in ascending c_lo take their upper firing for y_l
-    switch_right: int | None  # R: items in ascending c_hi from R on take their upper firing for y_r
+    items: tuple[tuple[str, float, float, float, float], ...]  # (term, c_lo, c_hi, F_lo, F_hi), ascending c_lo
+    switch_left: int | None  # L: the first L items in ascending c_lo take their upper firing for y_l
+    switch_right: int | None  # R: the items in ascending c_hi from the R-th on take their upper firing for y_r
     fired: bool
 
 
@@ -108,10 +115,23 @@ class ControllerEvaluator:
         # IT2 with no footprint anywhere (or fou_scale 0) reduces exactly as T1: bit-identical outputs.
         has_fou = any(t.fou is not None for v in (*controller.inputs, *controller.outputs) for t in v.terms)
         self.interval = kind == "it2" and has_fou and self.fou_scale > 0
+        if self.interval:
+            self._check_footprints(controller)
         self._memberships = self._compile_memberships()
         self._plans = tuple(self._compile_output(v, r) for r, v in enumerate(controller.outputs))
 
     # ------------------------------------------------------------ compile time
+    def _check_footprints(self, controller: Controller) -> None:
+        problems = []
+        for v in (*controller.inputs, *controller.outputs):
+            for t in v.terms:
+                why = footprint_problem(t, self.fou_scale)
+                if why:
+                    problems.append(error(f"fou_scale {self.fou_scale:g} breaks the footprint of term '{t.name}' of "
+                                          f"'{v.name}': {why}", t.span, "use a smaller fou_scale"))
+        if problems:
+            raise CompileError(problems)
+
     def _pair(self, term):
         if self.interval:
             pair = interval_pair(term, self.fou_scale)
@@ -128,11 +148,14 @@ class ControllerEvaluator:
 
     def _compile_output(self, variable, _index) -> OutputPlan:
         terms = variable.term_names
-        assign = np.zeros((len(self.rules), len(terms)))
+        rule_term = np.full(len(self.rules), -1, dtype=np.intp)
         for r, rule in enumerate(self.rules):
             for c in rule.consequents:
                 if c.variable.name == variable.name:
-                    assign[r, terms.index(c.term.name)] = 1.0
+                    rule_term[r] = terms.index(c.term.name)
+        concluding = np.nonzero(rule_term >= 0)[0]
+        rule_order = concluding[np.argsort(rule_term[concluding], kind="stable")]
+        group_terms, group_starts = np.unique(rule_term[rule_order], return_index=True)
         default = None if self.error_on_no_fire else self.controller.no_fire.value(variable.name)
         x = mf_lo = mf_hi = None
         if self.defuzzifier == "centroid":
@@ -148,8 +171,8 @@ class ControllerEvaluator:
             c_lo = c_hi = np.zeros(len(terms))
         else:
             c_lo, c_hi = self._centroids(variable)
-        return OutputPlan(variable.name, terms, assign, c_lo, c_hi, np.argsort(c_lo, kind="stable"),
-                          np.argsort(c_hi, kind="stable"), x, mf_lo, mf_hi, default)
+        return OutputPlan(variable.name, terms, rule_term, rule_order, group_starts, group_terms, c_lo, c_hi,
+                          np.argsort(c_lo, kind="stable"), np.argsort(c_hi, kind="stable"), x, mf_lo, mf_hi, default)
 
     def _centroids(self, variable) -> tuple[np.ndarray, np.ndarray]:
         """Consequent centroids: a crisp term's value (IT2: its interval), a shape's (IT2: interval) centroid."""
@@ -180,16 +203,28 @@ class ControllerEvaluator:
         lower, upper = self.antecedents.literal_matrix(memberships, n)
         return self.antecedents.fire(lower, upper if self.interval else None), memberships
 
+    @staticmethod
+    def _group(plan: OutputPlan, w: np.ndarray) -> np.ndarray:
+        """(N, K) firing summed over the rules sharing each consequent (exact for centre of sets).
+
+        A segment sum rather than a matrix product: BLAS would sum in a batch-size dependent order, and a
+        batch must give the same bits as its rows evaluated one by one.
+        """
+        f = np.zeros((w.shape[0], len(plan.terms)))
+        if plan.rule_order.size:
+            f[:, plan.group_terms] = np.add.reduceat(w[:, plan.rule_order], plan.group_starts, axis=1)
+        return f
+
     def _reduce(self, plan: OutputPlan, w_lo: np.ndarray, w_hi: np.ndarray):
         """(y_l, y_r, fired) for one output; rows where nothing fired are nan here."""
         if plan.x is not None:
             return self._reduce_centroid(plan, w_lo, w_hi)
-        f_lo = w_lo @ plan.assign
-        f_hi = f_lo if w_hi is w_lo else w_hi @ plan.assign
+        f_lo = self._group(plan, w_lo)
+        f_hi = f_lo if w_hi is w_lo else self._group(plan, w_hi)
         fired = f_hi.sum(axis=1) > 0
         if not self.interval:
             with np.errstate(invalid="ignore", divide="ignore"):
-                y = (f_lo @ plan.c_lo) / f_lo.sum(axis=1)
+                y = (f_lo * plan.c_lo).sum(axis=1) / f_lo.sum(axis=1)
             y = np.where(fired, y, np.nan)
             return y, y, fired, (f_lo, f_hi, None, None)
         o_lo, o_hi = plan.order_lo, plan.order_hi
@@ -200,8 +235,8 @@ class ControllerEvaluator:
     def _reduce_centroid(self, plan: OutputPlan, w_lo: np.ndarray, w_hi: np.ndarray):
         """Mamdani: implication, aggregation over rules, then the (IT2: interval) centroid of the sampled set."""
         impl, agg = T_NORMS[self.implication], self.aggregation
-        used = plan.assign.any(axis=1)
-        term_of = plan.assign[used].argmax(axis=1)
+        used = plan.rule_term >= 0
+        term_of = plan.rule_term[used]
         n, k, p = w_lo.shape[0], int(used.sum()), plan.x.size
         chunk = max(1, CHUNK_ELEMENTS // max(1, k * p))
         y_l, y_r = np.full(n, np.nan), np.full(n, np.nan)
@@ -220,7 +255,7 @@ class ControllerEvaluator:
                 y_l[rows], y_r[rows] = np.where(ok, iv.y_l, np.nan), np.where(ok, iv.y_r, np.nan)
             else:
                 with np.errstate(invalid="ignore", divide="ignore"):
-                    y_l[rows] = np.where(ok, sets[0] @ plan.x / mass, np.nan)
+                    y_l[rows] = np.where(ok, (sets[0] * plan.x).sum(axis=1) / mass, np.nan)
                 y_r[rows] = y_l[rows]
         return y_l, y_r, fired, None
 
@@ -273,10 +308,12 @@ class ControllerEvaluator:
             items, left, right = (), None, None
             if detail is not None:
                 f_lo, f_hi, s_l, s_r = detail
-                items = tuple((t, float(plan.c_lo[k]), float(plan.c_hi[k]), float(f_lo[0, k]), float(f_hi[0, k]))
-                              for k, t in enumerate(plan.terms) if f_hi[0, k] > 0)
-                left = int(s_l[0]) if s_l is not None else None
-                right = int(s_r[0]) if s_r is not None else None
+                fired_item = f_hi[0] > 0
+                items = tuple((plan.terms[k], float(plan.c_lo[k]), float(plan.c_hi[k]), float(f_lo[0, k]),
+                               float(f_hi[0, k])) for k in plan.order_lo if fired_item[k])
+                if s_l is not None:  # the reducers count over all consequents; the trace over those that fire
+                    left = int(fired_item[plan.order_lo][: s_l[0]].sum())
+                    right = int(fired_item[plan.order_hi][: s_r[0]].sum())
             yl, yr = float(y_l[0]), float(y_r[0])
             outputs[plan.name] = OutputTrace(yl, yr, 0.5 * (yl + yr), items, left, right, bool(fired[0]))
         return Explanation(self.name, self.kind, {k: float(v[0]) for k, v in values.items()}, grouped, rules, outputs)

@@ -6,7 +6,8 @@ and the footprint as written (k = 1); k > 1 widens it further. Each FOU kind sca
 - `sigma [s1, s2]`:    lower sigma = s - k (s - s1), upper sigma = s + k (s2 - s)
 - `mean [m1, m2]`:     m1' = m - k (m - m1), m2' = m + k (m2 - m); UMF flat between, LMF the lower gaussian
 - `width x[f1, f2]`:   distances from the core scale by 1 - k (1 - f1) (lower) and 1 + k (f2 - 1) (upper)
-- `lower scale s lag g`: UMF = nominal, LMF = s' max(0, (UMF - g') / (1 - g')), s' = 1 - k (1 - s), g' = k g
+- `lower scale s lag g`: UMF = nominal (height h), LMF = h s' max(0, (UMF/h - g') / (1 - g')),
+  s' = 1 - k (1 - s), g' = k g: the lag is a fraction of the peak height
 - explicit lower/upper: pointwise, LMF' = N - k (N - LMF), UMF' = N + k (UMF - N), clipped to [0, 1]
 - interval consequent [lo, hi] around c: [c - k (c - lo), c + k (hi - c)]
 """
@@ -75,13 +76,17 @@ def interval_pair(term: mt.Term, fou_scale: float = 1.0) -> MembershipPair:
         return MembershipPair(nominal(lo), nominal(hi), (lo, hi))
     if fou.kind == "lower":
         scale = 1.0 - k * (1.0 - fou.scale)
-        lag_left, lag_right = (min(k * g, 1.0 - 1e-12) for g in fou.lag)
+        lag_left, lag_right = (k * g for g in fou.lag)
         upper, top = nominal(shape), peak(shape.kind, shape.params())
 
         def lower(x: np.ndarray) -> np.ndarray:
             x = np.asarray(x, dtype=float)
             lag = np.where(x < top, lag_left, lag_right)
-            return scale * np.clip((upper(x) / shape.height - lag) / (1.0 - lag), 0.0, 1.0) * shape.height
+            u = upper(x) / shape.height
+            # lag -> 1 leaves only the peak: the limit of (u - g) / (1 - g) is 0 below it, 1 at it
+            with np.errstate(divide="ignore", invalid="ignore"):
+                rising = np.where(lag < 1.0, (u - lag) / np.where(lag < 1.0, 1.0 - lag, 1.0), (u >= 1.0) * 1.0)
+            return scale * np.clip(rising, 0.0, 1.0) * shape.height
 
         levels = ((shape, lag_left * shape.height, top), (shape, lag_right * shape.height, top))
         return MembershipPair(lower, upper, (shape,), levels)
@@ -94,6 +99,31 @@ def interval_pair(term: mt.Term, fou_scale: float = 1.0) -> MembershipPair:
         lambda x: np.clip(f_nom(x) + k * (f_hi(x) - f_nom(x)), 0.0, 1.0),
         (shape, fou.lower, fou.upper),
     )
+
+
+def footprint_problem(term: mt.Term, fou_scale: float) -> str | None:
+    """Why `term`'s footprint is invalid at `fou_scale` (a lower MF that would vanish or invert), or None.
+
+    Scaling widens a footprint linearly, so each kind has a largest scale: the message states it.
+    """
+    k, shape, fou = float(fou_scale), term.shape, term.fou
+    if fou is None or k <= 1.0:
+        return None  # at most as written: validated by the model
+    if fou.kind == "sigma" and shape.sigma > fou.lo:
+        limit = shape.sigma / (shape.sigma - fou.lo)
+        if k > limit:
+            return f"its lower sigma would be {shape.sigma - k * (shape.sigma - fou.lo):g} < 0 (largest fou_scale {limit:g})"
+    if fou.kind == "width" and fou.lo < 1.0:
+        limit = 1.0 / (1.0 - fou.lo)
+        if k > limit:
+            return f"its lower width factor would be {1.0 - k * (1.0 - fou.lo):g} < 0 (largest fou_scale {limit:g})"
+    if fou.kind == "lower":
+        if fou.scale < 1.0 and k >= 1.0 / (1.0 - fou.scale):
+            return f"its lower scale would be {1.0 - k * (1.0 - fou.scale):g} <= 0 (fou_scale must stay below " \
+                   f"{1.0 / (1.0 - fou.scale):g})"
+        if max(fou.lag) > 0 and k * max(fou.lag) > 1.0:
+            return f"its lag would be {k * max(fou.lag):g} > 1 (largest fou_scale {1.0 / max(fou.lag):g})"
+    return None
 
 
 def consequent_interval(term: mt.Term, fou_scale: float = 1.0) -> tuple[float, float]:

@@ -48,6 +48,7 @@ class SystemEvaluator:
         self.inputs = system.input_names
         self.outputs = system.output_names
         self.universes = {v.name: (v.lo, v.hi) for v in system.inputs}
+        self.clamp = options.get("clamp", True)
         self.evaluators: dict[str, ControllerEvaluator] = {}
         self.instances: dict[str, tuple[Instance, ControllerEvaluator]] = {}
         for instance in system.instances():
@@ -61,7 +62,7 @@ class SystemEvaluator:
 
     def evaluate_signals(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
         """Every signal: the system inputs and each `instance.output`, shaped like the inputs."""
-        values, shape, n = prepare_inputs(inputs, self.inputs, self.universes, True, self.name)
+        values, shape, n = prepare_inputs(inputs, self.inputs, self.universes, self.clamp, self.name)
         signals: dict[str, np.ndarray] = dict(values)
         for stage in self.stages:
             groups: dict[str, list[Instance]] = {}

@@ -98,7 +98,7 @@ def _terms(c: Controller, v: Variable) -> Out:
         if t.shape.kind == "constant":
             out += _crisp(c, v, t)
             continue
-        if not _valid_shape(t.shape):
+        if not coverage.evaluable(t.shape):
             continue
         out += _fou(t, v)
         if v.lo <= v.hi:
@@ -106,15 +106,9 @@ def _terms(c: Controller, v: Variable) -> Out:
     return out
 
 
-def _valid_shape(shape) -> bool:
-    try:
-        KERNELS[shape.kind](np.zeros(1), **shape.params())
-        return True
-    except Exception:  # noqa: BLE001  invalid parameters were reported when the node was built
-        return False
-
-
 def _crisp(c: Controller, v: Variable, t) -> Out:
+    if not math.isfinite(t.shape.value):  # an unknown shape name, already reported
+        return []
     if v.role == "input":
         return [error(f"input term '{t.name}' of '{v.name}' is crisp: input terms need a membership function",
                       t.span, f"give it a shape, e.g. {t.name} = triangle(a, b, c)", "crisp-input")]
@@ -166,6 +160,10 @@ def _fou(t, v: Variable) -> Out:
                       f.span, "use 'fou sigma [lo, hi]' or 'fou mean [lo, hi]' for a gaussian, or "
                       "'fou lower SHAPE upper SHAPE'", "fou")]
     given = f"[{f.lo:g}, {f.hi:g}]" if f.kind != "explicit" else ""
+    if f.kind != "explicit" and not f.lo <= f.hi:  # an inverted interval, already reported
+        return []
+    if f.kind != "explicit" and not (math.isfinite(f.lo) and math.isfinite(f.hi)):
+        return [error(f"{f.kind} interval {given} of term '{t.name}' must be finite", f.span, code="fou")]
     if f.kind == "sigma" and f.lo <= 0:
         return [error(f"sigma interval {given} of term '{t.name}' must have lo > 0", f.span, code="fou")]
     if f.kind == "sigma" and not f.lo <= s.sigma <= f.hi:
@@ -184,7 +182,7 @@ def _explicit(t, v: Variable) -> Out:
     """An explicit pair: lower must lie under upper; the nominal shape should lie between them."""
     f = t.fou
     shapes = (t.shape, f.lower, f.upper)
-    if f.lower.kind == "constant" or f.upper.kind == "constant" or not all(_valid_shape(s) for s in shapes):
+    if not all(coverage.evaluable(s) for s in shapes):
         return []
     params = [p for s in shapes for k, p in s.params().items() if k != "height"]
     lo, hi = (v.lo, v.hi) if math.isfinite(v.lo) and math.isfinite(v.hi) and v.lo <= v.hi else (
@@ -272,7 +270,7 @@ def _table(c: Controller, table: RuleTable) -> Out:
         outputs.append(var)
     out += duplicates(((o.name, o.span) for o in table.outputs), "table output")
     for col in table.columns:
-        out += _term(cols, col)
+        out += _term(cols, col) if col.name.isidentifier() else []  # a bad header cell is already reported
     for row in table.rows:
         out += _term(rows, row.label)
         for cell in row.cells:
@@ -538,7 +536,7 @@ def _cycles(wiring: _Wiring) -> Out:
         for v, w in feeds[u]:
             if state.get(v) == 1:
                 cycle = [*stack[stack.index(v):], v]
-                out.append(error(f"wiring cycle: {' -> '.join(cycle)}", w.span,
+                out.append(error(f"wiring cycle in system '{wiring.system.name}': {' -> '.join(cycle)}", w.span,
                                  "an instance cannot depend on its own output; break the cycle", "cycle"))
             elif v not in state:
                 visit(v)

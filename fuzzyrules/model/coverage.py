@@ -17,8 +17,9 @@ What the analysis relies on (exact unless noted):
   einstein, hamacher; for drastic also when two operands are positive; for bounded, nilpotent and sum it
   needs the values and is taken as `some operand full` (approximate, only matters under a `not`).
 - A rule with weight 0 never fires; a rule naming an unknown variable or term is skipped (already an error).
-- Positivity of gaussian-like shapes comes from `membership.support`, not from a value that may underflow;
-  fullness is `mu >= 1 - 1e-12` on the computed value.
+- Positivity comes from `membership.support` (a far gaussian underflows to 0 but is positive), fullness of
+  gaussian, bell, gaussian2 and sigmoid from their exact core (a far sigmoid rounds to 1 but is not full);
+  piecewise shapes are full where `mu >= 1 - 1e-12` (exactly their core, whose ends are cuts).
 """
 
 from __future__ import annotations
@@ -146,13 +147,33 @@ def _params(shape) -> list[float]:
     return [v for k, v in shape.params().items() if k != "height" and isinstance(v, (int, float))]
 
 
+def _core(shape) -> tuple[float, float] | None:
+    """Where a smooth shape (gaussian, bell, gaussian2, sigmoid) equals 1 exactly; None for the others."""
+    p = shape.params()
+    if shape.kind == "gaussian":
+        return p["mean"], p["mean"]
+    if shape.kind == "bell":
+        return p["center"], p["center"]
+    if shape.kind == "gaussian2":
+        return (p["mean1"], p["mean2"]) if p["mean1"] <= p["mean2"] else (math.inf, -math.inf)
+    if shape.kind == "sigmoid":
+        return math.inf, -math.inf  # tends to its height, never reaches it
+    return None
+
+
 def _shape_truth(shape, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(positive, full) of a T1 shape at `xs`: positive exactly from the support where values may underflow."""
+    """(positive, full) of a T1 shape at `xs`, decided from the support / core where values may round.
+
+    A gaussian far out underflows to 0 and a sigmoid far out rounds to 1: neither is what the set is.
+    """
     params = shape.params()
     mu = KERNELS[shape.kind](xs, **params)
     slo, shi = support(shape.kind, params)
     positive = ((xs > slo) & (xs < shi)) | ((mu > 0) & (xs >= slo) & (xs <= shi))
-    return positive, mu >= FULL
+    core = _core(shape)
+    if core is None:  # piecewise shapes reach 1 exactly on their core, and the core ends are cuts
+        return positive, mu >= FULL
+    return positive, (xs >= core[0]) & (xs <= core[1]) & (params.get("height", 1.0) >= FULL)
 
 
 @dataclass(frozen=True)
@@ -164,14 +185,39 @@ class _TermTruth:
     upper: tuple[np.ndarray, np.ndarray]
 
 
+def _footprint_ok(term) -> bool:
+    """False for a footprint the checks reject (its coverage would only echo that error)."""
+    f, s = term.fou, term.shape
+    if f.kind in ("sigma", "mean"):
+        nominal = getattr(s, f.kind, None)
+        return s.kind == "gaussian" and f.lo <= nominal <= f.hi and (f.kind == "mean" or f.lo > 0)
+    if f.kind == "width":
+        return s.kind in ("triangle", "trapezoid") and 0 < f.lo <= 1 <= f.hi
+    if f.kind == "lower":
+        return 0 < f.scale <= 1 and all(0 <= g < 1 for g in f.lag)
+    return f.kind == "explicit" and evaluable(f.lower) and evaluable(f.upper)
+
+
+def evaluable(shape) -> bool:
+    """True for a membership function whose parameters the kernels accept (not a crisp value)."""
+    if shape.kind == "constant":
+        return False
+    try:
+        KERNELS[shape.kind](np.zeros(1), **shape.params())
+        return True
+    except Exception:  # noqa: BLE001  invalid parameters: reported when the node was built
+        return False
+
+
 def _footprint(term):
     """The FOU pair of `term`, or None when it has no (usable) footprint."""
-    if term.fou is None or term.fou.kind == "interval":
+    if term.fou is None or term.fou.kind == "interval" or not _footprint_ok(term):
         return None
     try:
-        return fou.interval_pair(term)
+        pair = fou.interval_pair(term)
     except Exception:  # noqa: BLE001  an invalid footprint is reported by the checks; treat the term as T1
         return None
+    return pair if all(evaluable(shape) for shape in pair.shapes) else None
 
 
 def term_cuts(term, lo: float, hi: float) -> list[float]:
@@ -205,7 +251,7 @@ def _term_truth(term, xs: np.ndarray) -> _TermTruth:
     lag = np.where(xs < top, term.fou.lag[0], term.fou.lag[1])
     mu = KERNELS[term.shape.kind](xs, **term.shape.params()) / term.shape.height
     positive = np.where(lag > 0, mu - lag > 1e-12, upper[0])
-    return _TermTruth(nominal, (positive, pair.lower(xs) >= FULL), upper)
+    return _TermTruth(nominal, (positive, upper[1] & (term.fou.scale >= FULL)), upper)
 
 
 # ---------------------------------------------------------------- antecedents on the grid
@@ -290,17 +336,7 @@ def _usable(controller: Controller) -> bool:
     names = [v.name for v in (*controller.inputs, *controller.outputs)]
     if len(set(names)) != len(names):
         return False
-    for v in controller.inputs:
-        if not v.lo <= v.hi:
-            return False
-        for t in v.terms:
-            try:
-                if t.shape.kind == "constant":
-                    return False
-                KERNELS[t.shape.kind](np.zeros(1), **t.shape.params())
-            except Exception:  # noqa: BLE001  invalid parameters: reported by the transformer
-                return False
-    return True
+    return all(v.lo <= v.hi and all(evaluable(t.shape) for t in v.terms) for v in controller.inputs)
 
 
 # ---------------------------------------------------------------- regions
@@ -370,8 +406,8 @@ def analyze(controller: Controller, max_cells: int = MAX_CELLS) -> Coverage:
     if len(outputs) > 1:
         for out in outputs:
             mine = [f for f, r in zip(fired, rules) if any(c.variable.name == out for c in r.consequents)]
-            missing = ~nothing & (~np.broadcast_to(_any(mine), grid.shape) if mine else True)
-            _collect(result, grid, np.broadcast_to(missing, grid.shape), "output", out)
+            if mine:  # an output no rule assigns is an error of its own
+                _collect(result, grid, ~nothing & ~np.broadcast_to(_any(mine), grid.shape), "output", out)
     if any(_footprint(t) is not None for v in controller.inputs for t in v.terms if t.name in used.get(v.name, ())):
         upper = _any([grid.expr(r.antecedent, "upper")[0] for r in rules])
         lower = _any([grid.expr(r.antecedent, "lower")[0] for r in rules])

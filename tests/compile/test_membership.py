@@ -614,7 +614,8 @@ def test_peak_support_bad_input(kind, params, message):
 # Consistency of peak / support with the kernels, and the range property
 # --------------------------------------------------------------------------------------------------
 
-COORD = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
+COORD = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False, allow_subnormal=False)  # subnormal
+# coordinates make the test's own scalar arithmetic underflow under np.errstate(all="raise")
 SPREAD = st.one_of(st.just(0.0), st.floats(1e-6, 1e6))
 HEIGHT = st.one_of(st.just(1.0), st.floats(0.0, 1.0))
 

@@ -372,7 +372,7 @@ def test_unknown_signals():
 
 def test_wiring_cycle_lists_the_cycle():
     text = SYSTEM.replace("s1 = sensor(d <- x1)", "s1 = mix(a <- t.m, b <- s0.I)").replace("x0, x1", "x0")
-    d = find(text, "wiring cycle: s1 -> t -> s1")
+    d = find(text, "wiring cycle in system 's': s1 -> t -> s1")
     assert at(d) == (19, 51) and d.code == "cycle"
 
 

@@ -155,8 +155,8 @@ def test_at_most_five_regions_are_reported_then_a_count():
     text = one_input(terms, rules, "[0.25, 14.75]")
     assert len(regions(text)) == 7
     found = [d for d in read_text(text, "t.rules").diagnostics if d.code == "coverage"]
-    assert [d.severity for d in found] == ["warning"] * 5 + ["note"]
-    assert found[-1].message == "and 2 more such regions in controller 'c'"
+    assert sorted(d.severity for d in found) == ["note"] + ["warning"] * 5
+    assert [d.message for d in found if d.severity == "note"] == ["and 2 more such regions in controller 'c'"]
 
 
 def test_approximate_t_norms_say_so():
@@ -179,9 +179,11 @@ def test_drastic_conjunction_needs_all_but_one_operand_full():
     rules { if a is A and b is A then y is z }
 }"""
     # positive only where one operand is 1: on the cross a = 1 or b = 1 (minus the universe ends)
-    found = regions(text)
-    assert "a=0.5, b=0.5 (region a in [0, 1), b in [0, 1))" in found
-    assert not any("a = 1" in r and "b anywhere" in r for r in found)
+    holes = analyze(controller(text)).of_kind("no-fire")
+    def uncovered(a, b):
+        return any(r.contains({"a": a, "b": b}) for r in holes)
+    assert uncovered(0.5, 0.5) and uncovered(1.5, 1.5) and uncovered(1, 0) and uncovered(0, 1)
+    assert not uncovered(1, 0.5) and not uncovered(1.5, 1) and not uncovered(1, 1)
 
 
 def test_too_many_cells_is_a_note():
@@ -193,7 +195,7 @@ def test_too_many_cells_is_a_note():
 
 def test_unknown_names_are_skipped():
     loaded = read_text(one_input("A = triangle(0, 0, 5)", "if x is A then y is a  if x is Q then y is b"), "t.rules")
-    assert [d.code for d in loaded.diagnostics if d.severity != "note"] == ["unknown-term", "coverage"]
+    assert sorted(d.code for d in loaded.diagnostics if d.severity != "note") == ["coverage", "unknown-term"]
 
 
 # ---------------------------------------------------------------- interval type-2
@@ -252,7 +254,7 @@ def controllers(draw):
         for i, terms in enumerate(inputs):
             if n_inputs == 1 or draw(st.booleans()) or (i == n_inputs - 1 and not props):
                 props.append((i, draw(st.integers(0, len(terms) - 1)), draw(st.booleans()) and draw(st.booleans())))
-        rules.append(props)
+        rules.append((props, draw(st.sampled_from(["and", "or"]))))
     return inputs, rules
 
 
@@ -263,26 +265,26 @@ def _text(inputs, rules) -> str:
         for i, terms in enumerate(inputs)
     )
     body = "\n".join(
-        "        if " + " and ".join(f"x{i} is {'not ' if neg else ''}T{k}" for i, k, neg in props) + " then y is a"
-        for props in rules
+        "        if " + f" {op} ".join(f"x{i} is {'not ' if neg else ''}T{k}" for i, k, neg in props) + " then y is a"
+        for props, op in rules
     )
     return f"controller p {{\n{decl}\n    output y in [0, 1] {{ a = 0 }}\n    rules {{\n{body}\n    }}\n}}\n"
 
 
 def _fires(inputs, rules, point: list[np.ndarray]) -> np.ndarray:
-    """Whether any rule fires at the points (min t-norm), from the kernels directly."""
+    """Whether any rule fires at the points (min / max), from the kernels directly."""
     any_fire = np.zeros(np.broadcast_shapes(*(p.shape for p in point)), dtype=bool)
-    for props in rules:
-        strength = np.ones_like(any_fire, dtype=float)
+    for props, op in rules:
+        strength = np.full_like(any_fire, 1.0 if op == "and" else 0.0, dtype=float)
         for i, k, neg in props:
             a, b, c = inputs[i][k]
             mu = KERNELS["triangle"](point[i], a=a, b=b, c=c)
-            strength = np.minimum(strength, 1.0 - mu if neg else mu)
+            strength = (np.minimum if op == "and" else np.maximum)(strength, 1.0 - mu if neg else mu)
         any_fire |= strength > 0
     return any_fire
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(controllers())
 def test_analysis_agrees_with_dense_sampling(case):
     inputs, rules = case
