@@ -16,11 +16,12 @@ import pytest
 
 import fuzzyrules
 
+from ..conftest import require_conformance
+
 ROOT = Path(__file__).resolve().parents[2]
 TIPPER = ROOT / "tests" / "cases" / "tipper.rules"
 CONFORMANCE = Path(__file__).resolve().parents[2].parent / "shared" / "conformance"
 REFERENCE = CONFORMANCE / "matlab-fis" / "tipper_evalfis_reference.csv"
-NO_SHARED = "../shared/conformance not found: third-party reference data sits only beside the CI checkout"
 
 # MATLAB printed 4 decimals: |got - published| <= 5e-5. The R rows printed 6: half a unit of their last digit.
 TOLERANCE = 5e-5
@@ -40,8 +41,7 @@ def tipper():
 
 @pytest.fixture(scope="module")
 def reference() -> list[dict[str, str]]:
-    if not CONFORMANCE.is_dir():
-        pytest.skip(NO_SHARED)
+    require_conformance()  # skips in a clone without ../shared, fails in CI
     with REFERENCE.open(newline="") as f:
         rows = list(csv.DictReader(f))
     assert rows, f"{REFERENCE} has no rows"

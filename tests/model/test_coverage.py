@@ -314,3 +314,38 @@ def test_examples_lie_inside_their_regions(universe):
                      "if x is A then y is a  if x is B then y is b  if x is C then y is b", universe)
     for region in analyze(controller(text)).regions:
         assert region.contains(region.example)
+
+
+@st.composite
+def it2_controllers(draw):
+    terms = []
+    for _ in range(draw(st.integers(1, 3))):
+        abc = sorted(draw(st.lists(st.integers(-4, 24), min_size=3, max_size=3)))
+        lo, hi = draw(st.sampled_from([0.5, 1.0])), draw(st.sampled_from([1.0, 1.5, 2.0]))
+        terms.append((tuple(v * STEP for v in abc), (lo, hi)))
+    rules = [(draw(st.integers(0, len(terms) - 1)), draw(st.booleans())) for _ in range(draw(st.integers(1, 4)))]
+    return terms, rules
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(it2_controllers())
+def test_upper_only_regions_agree_with_dense_sampling(case):
+    from fuzzyrules.compile.fou import interval_pair
+
+    terms, rules = case
+    decl = " ".join(f"T{k} = triangle({a:g}, {b:g}, {c:g}) fou width x[{lo:g}, {hi:g}]"
+                    for k, ((a, b, c), (lo, hi)) in enumerate(terms))
+    body = "  ".join(f"if x is {'not ' if neg else ''}T{k} then y is a" for k, neg in rules)
+    ctrl = controller(one_input(decl, body, "[0, 10]"))
+    xs = np.arange(0, 2001) / 200
+    pairs = [interval_pair(t) for t in ctrl.inputs[0].terms]
+    lower = np.zeros_like(xs, dtype=bool)
+    upper = np.zeros_like(xs, dtype=bool)
+    for k, neg in rules:  # lower(not A) = 1 - upper(A), upper(not A) = 1 - lower(A)
+        lo_mu, up_mu = pairs[k].lower(xs), pairs[k].upper(xs)
+        lower |= (1.0 - up_mu if neg else lo_mu) > 0
+        upper |= (1.0 - lo_mu if neg else up_mu) > 0
+    expected = upper & ~lower
+    found = analyze(ctrl).of_kind("upper-only")
+    inside = np.array([any(r.contains({"x": float(x)}) for r in found) for x in xs])
+    assert np.array_equal(inside, expected)

@@ -14,6 +14,8 @@ import pytest
 
 from fuzzyrules.typereduce import centroid_interval
 
+from ..conftest import require_conformance
+
 pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 CONFORMANCE = Path(__file__).resolve().parents[2].parent / "shared" / "conformance"
@@ -42,9 +44,7 @@ def uncertain_mean_gaussian(x: np.ndarray, m1: float, m2: float, sigma: float):
 @pytest.mark.parametrize("row", _rows())
 def test_mendel_example_9_4(row, method):
     if row is None:
-        pytest.skip(
-            "../shared/conformance not found: third-party reference data is only beside the CI checkout"
-        )
+        require_conformance()  # skips in a clone without ../shared, fails in CI
     x = np.linspace(float(row["x_min"]), float(row["x_max"]), int(row["n_points"]))
     lmf, umf = uncertain_mean_gaussian(x, float(row["m1"]), float(row["m2"]), float(row["sigma"]))
     iv = centroid_interval(x, lmf, umf, method)
