@@ -7,7 +7,7 @@ from functools import lru_cache
 from lark import Lark, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
-from fuzzyrules.dsl.syntax_examples import SYNTAX_EXAMPLES
+from fuzzyrules.dsl.syntax_examples import SYNTAX_EXAMPLES, UNCLOSED
 from fuzzyrules.errors import Diagnostic, DslSyntaxError, Span
 
 _TERMINAL_NAMES = {
@@ -49,11 +49,42 @@ def _expected(e: UnexpectedInput) -> str:
     return f"unexpected {found}" + (f", expected {shown}" if shown else "")
 
 
+def _state_of(e: UnexpectedInput) -> tuple[tuple, object]:
+    """The top of the LALR state stack (most recent last) and the kind of token the parser met."""
+    state = getattr(e, "state", None)
+    stack = tuple(getattr(state, "state_stack", ())[-3:])
+    return stack, getattr(getattr(e, "token", None), "type", None)
+
+
+@lru_cache(maxsize=1)
+def _example_states() -> list[tuple[tuple[tuple, object], str]]:
+    """The failing state of every example snippet, with its label."""
+    out = []
+    for label, examples in SYNTAX_EXAMPLES.items():
+        for example in examples:
+            try:
+                parser().parse(example)
+            except UnexpectedInput as e:
+                out.append((_state_of(e), label))
+    return out
+
+
 def _label(e: UnexpectedInput) -> str | None:
-    try:
-        return e.match_examples(parser().parse, SYNTAX_EXAMPLES, use_accepts=True)
-    except Exception:  # noqa: BLE001  a failing heuristic must never hide the real syntax error
-        return None
+    """The friendly label of the example that failed in the same parser state.
+
+    This is lark's `match_examples` idea, matched on the top of the state stack rather than the whole of
+    it (lark 1.3 compares the stack depth too, so a snippet would only match mistakes at its own nesting
+    depth). The closest match wins: the top three states and the token kind, then the top two states,
+    then the top state. A block still open at the end of the file is always the 'missing }' label.
+    """
+    stack, token = _state_of(e)
+    if token == "$END" and "RBRACE" in (getattr(e, "expected", None) or ()):
+        return UNCLOSED
+    for depth, same_token in ((3, True), (2, False), (1, False)):
+        for (s, t), label in _example_states():
+            if s[-depth:] == stack[-depth:] and (t == token or not same_token):
+                return label
+    return None
 
 
 def parse_text(text: str, path: str = "<text>") -> Tree:

@@ -4,6 +4,8 @@ Each label is the message a user sees when the parser fails in the same state as
 Every label has a case file in `tests/cases/errors/`, so the table cannot silently rot.
 """
 
+UNCLOSED = "a block is not closed: a '}' is missing"
+
 SYNTAX_EXAMPLES: dict[str, list[str]] = {
     "a rule needs 'then' before its consequents (if ... then OUTPUT is TERM)": [
         "controller c { rules { if a is b c is d } }",
@@ -43,7 +45,7 @@ SYNTAX_EXAMPLES: dict[str, list[str]] = {
         "rules { }",
         "controller c { } rules { }",
     ],
-    "a block is not closed: a '}' is missing": [
+    UNCLOSED: [
         "controller c {",
         "controller c { input x in [0, 1] {",
         "controller c { rules { if a is b then c is d",

@@ -201,7 +201,7 @@ class _Build:
                 continue
             v = self.value(expr)
             if str(name) == "resolution":
-                if isinstance(v, _Symbol) or v != int(v) or v < 2:
+                if isinstance(v, _Symbol) or not math.isfinite(v) or v != int(v) or v < 2:
                     self.err("centroid resolution must be a whole number >= 2", expr, code="parameter")
                 else:
                     out["resolution"] = int(v)
@@ -284,7 +284,7 @@ class _Build:
                 self.err(f"term '{name}' is crisp: give its interval as 'c +- d' or '[lo, hi]', not with 'fou'",
                          fou, code="fou")
             else:
-                nominal_fou = self.fou(fou.children[0])
+                nominal_fou = self.fou(fou.children[0], str(name))
         return mt.Term(name=str(name), shape=shape, fou=nominal_fou, span=self.span(name))
 
     def shape(self, tree: Tree):
@@ -328,7 +328,7 @@ class _Build:
             self.err(f"interval must satisfy lo <= hi, got [{values[0]:g}, {values[1]:g}]", tree, code="parameter")
         return values[0], values[1]
 
-    def fou(self, tree: Tree):
+    def fou(self, tree: Tree, term: str):
         span = self.span(tree)
         kind = tree.data
         if kind == "fou_explicit":
@@ -338,15 +338,16 @@ class _Build:
             scale = self.number(scale_node)
             if lag_node is None:
                 lag = (0.0, 0.0)
-            elif isinstance(lag_node, Tree) and lag_node.data == "interval":
-                lag = self.interval(lag_node)
+            elif isinstance(lag_node, Tree) and lag_node.data == "interval":  # [left, right]: any order
+                lag = tuple(self.numbers(lag_node.children) or (0.0, 0.0))
             else:
                 v = self.number(lag_node) or 0.0
                 lag = (v, v)
             if scale is None or not 0 < scale <= 1:
-                self.err(f"lower scale must lie in (0, 1], got {scale}", scale_node, code="fou")
+                self.err(f"lower scale of term '{term}' must lie in (0, 1], got {scale}", scale_node, code="fou")
             if not all(0 <= g < 1 for g in lag):
-                self.err(f"lower lag must lie in [0, 1), got {lag[0]:g}, {lag[1]:g}", tree, code="fou")
+                self.err(f"lower lag of term '{term}' must lie in [0, 1), got {lag[0]:g}, {lag[1]:g}", tree,
+                         code="fou")
             return mt.LowerScaledFou(scale=scale or 1.0, lag=lag, span=span)
         lo, hi = self.interval(tree.children[0])
         cls = {"fou_sigma": mt.SigmaFou, "fou_mean": mt.MeanFou, "fou_width": mt.WidthFou}[kind]
@@ -363,7 +364,8 @@ class _Build:
             if node.data == "weight":
                 w = self.number(node.children[0])
                 if w is None or not 0 <= w <= 1:
-                    self.err(f"rule weight must lie in [0, 1], got {w}", node, code="parameter")
+                    got = "not a number" if w is None else f"{w:g}"
+                    self.err(f"rule weight must lie in [0, 1], got {got}", node, code="parameter")
                 else:
                     weight = w
             else:
@@ -396,7 +398,7 @@ class _Build:
         columns: tuple[Ref, ...] = ()
         rows = []
         if not lines:
-            self.err("table has no header line of column terms", body,
+            self.err(f"table '{row_var} x {col_var}' has no header line of column terms", body,
                      f"the first line lists the terms of '{col_var}', then one line per term of '{row_var}'",
                      code="table")
         else:
@@ -460,7 +462,7 @@ class _Build:
         for item in items:
             if item.data == "input_decl":
                 if item.children[3] is not None:
-                    self.err("system inputs take no terms: terms belong to the controllers they feed",
+                    self.err(f"inputs of system '{name}' take no terms: terms belong to the controllers they feed",
                              item.children[3], code="system")
                 inputs.extend(self.variables(item, "input"))
             elif item.data == "layer":

@@ -62,9 +62,8 @@ def duplicates(items: Iterable[tuple[str, Span | None]], what: str, where: str =
     out: Out = []
     for name, span in items:
         if name in first:
-            out.append(error(f"duplicate {what} '{name}'{where}", span,
-                             f"'{name}' is first defined at {line(first[name])}; rename or remove one of them",
-                             "duplicate"))
+            hint = f"'{name}' is first defined at {line(first[name])}; rename or remove one of them"
+            out.append(error(f"duplicate {what} '{name}'{where}", span, hint, "duplicate"))
         else:
             first[name] = span
     return out
@@ -75,9 +74,10 @@ def duplicates(items: Iterable[tuple[str, Span | None]], what: str, where: str =
 
 def check_controller(c: Controller) -> Out:
     """Every problem of one controller."""
-    out = duplicates(((v.name, v.span) for v in (*c.inputs, *c.outputs)), "variable", f" in controller '{c.name}'")
+    variables = (*c.inputs, *c.outputs)
+    out = duplicates(((v.name, v.span) for v in variables), "variable", f" in controller '{c.name}'")
     seen: set = set()
-    for v in (*c.inputs, *c.outputs):
+    for v in variables:
         key = tuple(t.span for t in v.terms)
         if v.lo == v.hi:
             out.append(warning(f"universe of '{v.name}' has zero width: [{v.lo:g}, {v.hi:g}]", v.span,
@@ -93,6 +93,7 @@ def check_controller(c: Controller) -> Out:
 
 
 def _terms(c: Controller, v: Variable) -> Out:
+    """Problems of the terms of one variable: crisp values, footprints, placement in the universe."""
     out: Out = []
     for t in v.terms:
         if t.shape.kind == "constant":
@@ -107,6 +108,7 @@ def _terms(c: Controller, v: Variable) -> Out:
 
 
 def _crisp(c: Controller, v: Variable, t) -> Out:
+    """A crisp input term (error), a crisp term under centroid (error), a value outside the universe."""
     if not math.isfinite(t.shape.value):  # an unknown shape name, already reported
         return []
     if v.role == "input":
@@ -116,11 +118,13 @@ def _crisp(c: Controller, v: Variable, t) -> Out:
     if c.settings.defuzzifier == "centroid":
         out.append(error(f"'defuzzify centroid' needs membership functions, but term '{t.name}' of output "
                          f"'{v.name}' is crisp", t.span,
-                         "use 'defuzzify cos' or give the term a shape such as triangle(a, b, c)", "centroid"))
+                         "use 'defuzzify cos' or give the term a shape such as triangle(a, b, c)",
+                         "centroid"))
     value = t.shape.value
     if math.isfinite(value) and v.lo <= v.hi and not v.lo <= value <= v.hi:
-        out.append(warning(f"value {value:g} of term '{t.name}' lies outside the universe [{v.lo:g}, {v.hi:g}] "
-                           f"of '{v.name}'", t.span, "move the value inside the universe or widen it", "peak"))
+        out.append(warning(f"value {value:g} of term '{t.name}' lies outside the universe "
+                           f"[{v.lo:g}, {v.hi:g}] of '{v.name}'", t.span,
+                           "move the value inside the universe or widen it", "peak"))
     return out
 
 
@@ -148,13 +152,14 @@ def _placement(t, v: Variable) -> Out:
 
 
 def _fou(t, v: Variable) -> Out:
+    """A footprint that does not fit its shape, or whose interval misses the nominal parameter."""
     f, s = t.fou, t.shape
     if f is None or f.kind in ("interval", "lower"):
         return []
     if f.kind in ("sigma", "mean") and s.kind != "gaussian":
         return [error(f"'fou {f.kind}' needs a gaussian term, but term '{t.name}' is a {s.kind}", f.span,
-                      "use 'fou width x[lo, hi]' for a triangle or trapezoid, or 'fou lower SHAPE upper SHAPE'",
-                      "fou")]
+                      "use 'fou width x[lo, hi]' for a triangle or trapezoid, "
+                      "or 'fou lower SHAPE upper SHAPE'", "fou")]
     if f.kind == "width" and s.kind not in ("triangle", "trapezoid"):
         return [error(f"'fou width' needs a triangle or trapezoid term, but term '{t.name}' is a {s.kind}",
                       f.span, "use 'fou sigma [lo, hi]' or 'fou mean [lo, hi]' for a gaussian, or "
@@ -236,6 +241,7 @@ def _output(c: Controller, ref, where: str) -> tuple[Variable | None, Out]:
 
 
 def _term(var: Variable | None, ref) -> Out:
+    """An unknown term of a resolved variable."""
     if var is None or var.term(ref.name) is not None:
         return []
     return [error(f"unknown term '{ref.name}' for variable '{var.name}' (known: {known(var.term_names)})",
@@ -243,6 +249,7 @@ def _term(var: Variable | None, ref) -> Out:
 
 
 def _rules_block(c: Controller, block: RulesBlock) -> Out:
+    """Names in `if ... then ...` rules, and outputs assigned twice by one rule."""
     out: Out = []
     for rule in block.rules:
         for p in rule.propositions():
@@ -260,6 +267,7 @@ def _rules_block(c: Controller, block: RulesBlock) -> Out:
 
 
 def _table(c: Controller, table: RuleTable) -> Out:
+    """The roles of a table's axes and outputs, and the terms of its header, row labels and cells."""
     rows, out = _input(c, table.row_variable, " for the table rows")
     cols, problems = _input(c, table.column_variable, " for the table columns")
     out += problems
@@ -274,12 +282,13 @@ def _table(c: Controller, table: RuleTable) -> Out:
     for row in table.rows:
         out += _term(rows, row.label)
         for cell in row.cells:
-            for var, ref in zip(outputs, cell):
+            for var, ref in zip(outputs, cell, strict=False):
                 out += _term(var, ref)
     return out
 
 
 def _assigned(c: Controller) -> Out:
+    """Outputs that no rule assigns."""
     assigned = {a.variable.name for r in c.rules() for a in r.consequents}
     return [error(f"no rule assigns output '{v.name}' of controller '{c.name}'", v.span,
                   f"add a rule 'if ... then {v.name} is TERM', or remove the output", "unassigned")
@@ -287,6 +296,7 @@ def _assigned(c: Controller) -> Out:
 
 
 def _defaults(c: Controller) -> Out:
+    """`when no rule fires` defaults: unknown, repeated or missing outputs."""
     if c.no_fire.kind != "default":
         return []
     out: Out = []
@@ -310,11 +320,13 @@ def _defaults(c: Controller) -> Out:
 
 
 def _unused(c: Controller) -> Out:
+    """Inputs no condition tests; input and output terms no rule names (terms shared by variables declared
+    together count as used when any of those variables uses them)."""
     used: set[tuple[str, str]] = set()
     for r in c.rules():
         used |= {(p.variable.name, p.term.name) for p in r.propositions()}
         used |= {(a.variable.name, a.term.name) for a in r.consequents}
-    used_vars = {v for v, _ in used}
+    used_vars = {p.variable.name for r in c.rules() for p in r.propositions()}
     out: Out = []
     for v in c.inputs:
         if v.name not in used_vars:
@@ -328,8 +340,9 @@ def _unused(c: Controller) -> Out:
     for (role, span, name), pairs in owners.items():
         if not any((v.name, name) in used for v, _ in pairs):
             names = ", ".join(f"'{v.name}'" for v, _ in pairs[:3]) + (", ..." if len(pairs) > 3 else "")
-            out.append(warning(f"term '{name}' of {role}{'s' if len(pairs) > 1 else ''} {names} is never used by "
-                               f"a rule", span, "use it in a rule or remove it", "unused"))
+            plural = "s" if len(pairs) > 1 else ""
+            out.append(warning(f"term '{name}' of {role}{plural} {names} is never used by a rule", span,
+                               "use it in a rule or remove it", "unused"))
     return out
 
 
@@ -347,6 +360,7 @@ def _key(e) -> tuple:
 
 
 def _repeated_rules(c: Controller) -> Out:
+    """Warnings at a rule with the same condition as an earlier one: duplicate, or contradicting it."""
     out: Out = []
     earlier: dict[tuple, list[Rule]] = {}
     for rule in c.rules():
@@ -355,9 +369,9 @@ def _repeated_rules(c: Controller) -> Out:
             theirs = {a.variable.name: a.term.name for a in first.consequents}
             at = line(first.span)
             if theirs == mine:
-                out.append(warning(f"duplicate rule in controller '{c.name}': same condition and consequents as "
-                                   f"the rule at {at}", rule.span, f"the earlier rule is at {at}; remove one",
-                                   "duplicate-rule"))
+                out.append(warning(f"duplicate rule in controller '{c.name}': same condition and "
+                                   f"consequents as the rule at {at}", rule.span,
+                                   f"the earlier rule is at {at}; remove one", "duplicate-rule"))
                 break
             clash = [o for o in mine if o in theirs and mine[o] != theirs[o]]
             if clash:
@@ -375,6 +389,7 @@ def _repeated_rules(c: Controller) -> Out:
 
 
 def _coverage(c: Controller) -> Out:
+    """The coverage findings (see `coverage.analyze`): at most five per kind, then a count."""
     result = coverage.analyze(c)
     out: Out = [Diagnostic("note", n, c.span, None, "coverage") for n in result.notes]
     defaults = c.no_fire.kind == "default"
@@ -385,23 +400,26 @@ def _coverage(c: Controller) -> Out:
         more = len(regions) - 5
         if more > 0:
             plus = "at least " if result.truncated else ""
-            out.append(Diagnostic("note", f"and {plus}{more} more such regions in controller '{c.name}'", c.span,
-                                  None, "coverage"))
+            message = f"and {plus}{more} more such regions in controller '{c.name}'"
+            out.append(Diagnostic("note", message, c.span, None, "coverage"))
     return out
 
 
 def _region_diagnostic(c: Controller, region: coverage.Region, defaults: bool) -> Diagnostic:
+    """A warning at the controller's name; a note when `when no rule fires` defaults cover the region."""
     where = region.describe()
     if region.kind == "upper-only":
-        return warning(f"only upper firing in controller '{c.name}' for {where}: some rule's upper firing is > 0 "
-                       "but every rule's lower firing is 0", c.span,
-                       "widen the lower membership functions there, or add rules for that region", "coverage")
+        return warning(f"only upper firing in controller '{c.name}' for {where}: some rule's upper firing "
+                       "is > 0 but every rule's lower firing is 0", c.span,
+                       "widen the lower membership functions there, or add rules for that region",
+                       "coverage")
     what = "no rule fires" if region.kind == "no-fire" else f"no rule for output '{region.output}' fires"
     message = f"{what} in controller '{c.name}' for {where}"
     if defaults:
-        return Diagnostic("note", message, c.span, "the 'when no rule fires' defaults apply there", "coverage")
-    return warning(message, c.span, "add rules for that region, or a 'when no rule fires' default", "coverage")
-
+        hint = "the 'when no rule fires' defaults apply there"
+        return Diagnostic("note", message, c.span, hint, "coverage")
+    hint = "add rules for that region, or a 'when no rule fires' default"
+    return warning(message, c.span, hint, "coverage")
 
 
 # ---------------------------------------------------------------- systems
@@ -431,8 +449,8 @@ class _Wiring:
             var = self.inputs.get(signal.port)
             if var is None:
                 return None, [error(f"unknown system input '{signal.port}' in system '{s.name}' (known: "
-                                    f"{known(self.inputs)})", signal.span, did_you_mean(signal.port, self.inputs),
-                                    "unknown-signal")]
+                                    f"{known(self.inputs)})", signal.span,
+                                    did_you_mean(signal.port, self.inputs), "unknown-signal")]
             return (var.lo, var.hi), []
         if signal.instance not in self.instances:
             return None, [error(f"unknown instance '{signal.instance}' in system '{s.name}' (known: "
@@ -451,10 +469,11 @@ class _Wiring:
 
 def check_system(document: Document, s: System) -> Out:
     """Every problem of one system: names, instances, wires, cycles, layer order, ranges, unused inputs."""
-    out = duplicates(((v.name, v.span) for v in s.inputs), "system input", f" in system '{s.name}'")
-    out += duplicates(((o.name.name, o.name.span) for o in s.outputs), "system output", f" in system '{s.name}'")
-    out += duplicates(((layer.name.name, layer.name.span) for layer in s.layers), "layer", f" in system '{s.name}'")
-    out += duplicates(((i.name.name, i.name.span) for i in s.instances()), "instance", f" in system '{s.name}'")
+    where = f" in system '{s.name}'"
+    out = duplicates(((v.name, v.span) for v in s.inputs), "system input", where)
+    out += duplicates(((o.name.name, o.name.span) for o in s.outputs), "system output", where)
+    out += duplicates(((layer.name.name, layer.name.span) for layer in s.layers), "layer", where)
+    out += duplicates(((i.name.name, i.name.span) for i in s.instances()), "instance", where)
     for v in s.inputs:
         if v.lo == v.hi:
             out.append(warning(f"universe of '{v.name}' has zero width: [{v.lo:g}, {v.hi:g}]", v.span,
@@ -469,6 +488,7 @@ def check_system(document: Document, s: System) -> Out:
 
 
 def _instance(document: Document, wiring: _Wiring, inst: Instance) -> Out:
+    """What an instance names: its controller, the ports it wires, the inputs it leaves open."""
     ref = inst.controller
     found = document.find(ref.name)
     if found is None:
@@ -485,12 +505,14 @@ def _instance(document: Document, wiring: _Wiring, inst: Instance) -> Out:
         out += _wire(wiring, inst, found, w, seen)
     for port in found.input_names:
         if port not in seen:
-            out.append(error(f"input '{port}' of instance '{inst.name.name}' (controller '{found.name}') is not "
-                             "connected", inst.name.span, f"add '{port} <- SIGNAL' to the instance", "unconnected"))
+            out.append(error(f"input '{port}' of instance '{inst.name.name}' (controller '{found.name}') is "
+                             "not connected", inst.name.span, f"add '{port} <- SIGNAL' to the instance",
+                             "unconnected"))
     return out
 
 
 def _wire(wiring: _Wiring, inst: Instance, ctrl: Controller, w: Wire, seen: dict) -> Out:
+    """One wire: its port, its source, the layer it reads from and whether the ranges fit."""
     port = w.port.name
     target = ctrl.variable(port)
     if target is None or target.role != "input":
@@ -507,12 +529,12 @@ def _wire(wiring: _Wiring, inst: Instance, ctrl: Controller, w: Wire, seen: dict
         return [warning(f"constant {w.source:g} lies outside the universe of {goal}", w.span,
                         "give a value inside the input's universe", "range")]
     span, out = wiring.source(w.source)
-    src = w.source.instance
-    if src is not None and src in wiring.layer and wiring.layer[src] > wiring.layer[inst.name.name]:
-        layers = wiring.system.layers
-        out.append(error(f"instance '{inst.name.name}' in layer '{layers[wiring.layer[inst.name.name]].name.name}'"
-                         f" reads '{w.source}' from the later layer '{layers[wiring.layer[src]].name.name}'",
-                         w.span, f"layers run in order: move '{src}' to an earlier layer", "layer-order"))
+    src, me = w.source.instance, inst.name.name
+    if src is not None and src in wiring.layer and wiring.layer[src] > wiring.layer[me]:
+        mine, theirs = (wiring.system.layers[wiring.layer[n]].name.name for n in (me, src))
+        out.append(error(f"instance '{me}' in layer '{mine}' reads '{w.source}' from the later layer "
+                         f"'{theirs}'", w.span, f"layers run in order: move '{src}' to an earlier layer",
+                         "layer-order"))
     if span is not None and not target.lo <= span[0] <= span[1] <= target.hi:
         out.append(warning(f"signal '{w.source}' in [{span[0]:g}, {span[1]:g}] does not fit {goal}", w.span,
                            "align the universes, or rescale the signal", "range"))
@@ -536,8 +558,9 @@ def _cycles(wiring: _Wiring) -> Out:
         for v, w in feeds[u]:
             if state.get(v) == 1:
                 cycle = [*stack[stack.index(v):], v]
-                out.append(error(f"wiring cycle in system '{wiring.system.name}': {' -> '.join(cycle)}", w.span,
-                                 "an instance cannot depend on its own output; break the cycle", "cycle"))
+                out.append(error(f"wiring cycle in system '{wiring.system.name}': {' -> '.join(cycle)}",
+                                 w.span, "an instance cannot depend on its own output; break the cycle",
+                                 "cycle"))
             elif v not in state:
                 visit(v)
         stack.pop()
@@ -550,8 +573,10 @@ def _cycles(wiring: _Wiring) -> Out:
 
 
 def _unused_inputs(s: System) -> Out:
+    """System inputs no wire and no system output reads."""
     used = {w.source.port for i in s.instances() for w in i.wires
             if isinstance(w.source, Signal) and w.source.instance is None}
     used |= {o.source.port for o in s.outputs if o.source.instance is None}
     return [warning(f"system input '{v.name}' of '{s.name}' is not used by any wire or output", v.span,
-                    "wire it to an instance input or remove it", "unused") for v in s.inputs if v.name not in used]
+                    "wire it to an instance input or remove it", "unused")
+            for v in s.inputs if v.name not in used]

@@ -20,6 +20,17 @@ What the analysis relies on (exact unless noted):
 - Positivity comes from `membership.support` (a far gaussian underflows to 0 but is positive), fullness of
   gaussian, bell, gaussian2 and sigmoid from their exact core (a far sigmoid rounds to 1 but is not full);
   piecewise shapes are full where `mu >= 1 - 1e-12` (exactly their core, whose ends are cuts).
+
+Every approximation above over-states firing (positivity is only over-, fullness only under-estimated, and
+and/or/not preserve that), so the analysis may miss a hole but never reports a false one.
+
+Interval type-2: the same pass runs on the lower and the upper memberships (`not` swaps them: lower(not A)
+= 1 - upper(A)), and a cell where some upper firing is > 0 but every lower firing is 0 is 'upper-only'.
+'No rule fires' is decided on the nominal (T1) memberships. A footprint the checks reject counts as none.
+
+Limits: only cells of at most `MAX_CELLS` are enumerated (else a note); inputs no valid rule tests are one
+piece ('anywhere'); uncovered cells are merged into boxes greedily, so one connected region that is not a
+box is reported as several boxes.
 """
 
 from __future__ import annotations
@@ -79,12 +90,17 @@ class Bound:
             return f"{name} anywhere"
         if self.lo == self.hi:
             return f"{name} = {_num(self.lo)}"
-        return f"{name} in {'[' if self.closed_lo else '('}{_num(self.lo)}, {_num(self.hi)}{']' if self.closed_hi else ')'}"
+        left, right = "[" if self.closed_lo else "(", "]" if self.closed_hi else ")"
+        return f"{name} in {left}{_num(self.lo)}, {_num(self.hi)}{right}"
 
 
 @dataclass(frozen=True)
 class Region:
-    """A box of the input space: `kind` is 'no-fire', 'output' (no rule for `output` fires) or 'upper-only'."""
+    """A box of the input space.
+
+    `kind` is 'no-fire', 'output' (no rule assigning `output` fires) or 'upper-only'; `example` is one input
+    vector inside the box, `bounds` its extent per input (in declaration order).
+    """
 
     kind: str
     bounds: dict[str, Bound]
@@ -141,6 +157,20 @@ def pieces(cuts: list[float], lo: float, hi: float) -> list[Piece]:
             if p < mid < nxt:  # an interval between adjacent floats holds no number
                 out.append(Piece(p, nxt, mid))
     return out
+
+
+def _inside(lo: float, hi: float) -> float:
+    """A finite point of [lo, hi] (its midpoint when both ends are finite)."""
+    if math.isfinite(lo) and math.isfinite(hi):
+        return 0.5 * (lo + hi)
+    return lo if math.isfinite(lo) else hi if math.isfinite(hi) else 0.0
+
+
+def _window(shape, lo: float, hi: float) -> tuple[float, float]:
+    """[lo, hi] with an infinite end replaced by a finite one well beyond the shape's parameters."""
+    params = [p for p in _params(shape) if math.isfinite(p)] or [0.0]
+    margin = 10.0 * (max(params) - min(params) + 1.0)
+    return (lo if math.isfinite(lo) else min(params) - margin, hi if math.isfinite(hi) else max(params) + margin)
 
 
 def _params(shape) -> list[float]:
@@ -228,11 +258,12 @@ def term_cuts(term, lo: float, hi: float) -> list[float]:
         for shape in pair.shapes:
             cuts += _params(shape)
         for shape, level, top in pair.lag_levels:
-            cuts += fou.level_crossings(shape, level, lo, hi) + [top]
+            cuts += fou.level_crossings(shape, level, *_window(shape, lo, hi)) + [top]
     return cuts
 
 
 def _term_truth(term, xs: np.ndarray) -> _TermTruth:
+    """A term's truth tables at the representatives `xs`, from the shapes its footprint is made of."""
     nominal = _shape_truth(term.shape, xs)
     pair = _footprint(term)
     if pair is None:
@@ -270,13 +301,16 @@ class _Grid:
         for v in controller.inputs:
             terms = [t for t in v.terms if t.name in used.get(v.name, ())]
             cuts = [c for t in terms for c in term_cuts(t, v.lo, v.hi)]
-            self.pieces[v.name] = pieces(cuts, v.lo, v.hi) if terms else [Piece(v.lo, v.hi, 0.5 * (v.lo + v.hi))]
+            anywhere = [Piece(v.lo, v.hi, _inside(v.lo, v.hi))]
+            self.pieces[v.name] = pieces(cuts, v.lo, v.hi) if terms else anywhere
             xs = np.array([p.x for p in self.pieces[v.name]])
             for t in terms:
-                self.truth.setdefault((v.name, t.name), _term_truth(t, xs))  # a duplicate name: the first term
+                # for a duplicated term name the first term counts, as in Variable.term
+                self.truth.setdefault((v.name, t.name), _term_truth(t, xs))
         self.shape = tuple(len(self.pieces[n]) for n in self.names)
 
     def proposition(self, p: Proposition, mode: str) -> tuple[np.ndarray, np.ndarray]:
+        """(positive, full) of `variable is [hedges] term`, shaped to broadcast along its input's axis."""
         truth = self.truth[(p.variable.name, p.term.name)]
         negated = p.hedges.count("not") % 2 == 1  # the other hedges keep 0 at 0 and 1 at 1
         pos, full = getattr(truth, _FLIP[mode] if negated else mode)
@@ -288,6 +322,7 @@ class _Grid:
         return pos.reshape(view), full.reshape(view)
 
     def expr(self, e, mode: str) -> tuple[np.ndarray, np.ndarray]:
+        """(positive, full) of an antecedent in `mode` ('nominal', 'lower' or 'upper') on the grid."""
         if isinstance(e, Proposition):
             return self.proposition(e, mode)
         if isinstance(e, NotExpr):
@@ -322,6 +357,7 @@ def _any(arrays):
 
 
 def _valid(rule: Rule, controller: Controller) -> bool:
+    """True for a rule that can fire: known input variables and terms, weight > 0."""
     for p in rule.propositions():
         var = controller.variable(p.variable.name)
         if var is None or var.role != "input" or var.term(p.term.name) is None:
@@ -359,7 +395,7 @@ def _boxes(mask: np.ndarray, cap: int) -> tuple[list[tuple[list[int], list[int]]
                 if not m[probe].all():
                     break
                 hi[d] += 1
-        m[tuple(slice(a, b + 1) for a, b in zip(lo, hi))] = False
+        m[tuple(slice(a, b + 1) for a, b in zip(lo, hi, strict=True))] = False
         out.append((lo, hi))
         start = i + 1
         if len(out) >= cap:
@@ -368,6 +404,7 @@ def _boxes(mask: np.ndarray, cap: int) -> tuple[list[tuple[list[int], list[int]]
 
 
 def _region(grid: _Grid, lo: list[int], hi: list[int], kind: str, output: str | None) -> Region:
+    """A box of pieces as a region; its example takes an open-interval piece near the middle of each side."""
     bounds, example = {}, {}
     for d, name in enumerate(grid.names):
         ps = grid.pieces[name]
@@ -405,10 +442,12 @@ def analyze(controller: Controller, max_cells: int = MAX_CELLS) -> Coverage:
     outputs = controller.output_names
     if len(outputs) > 1:
         for out in outputs:
-            mine = [f for f, r in zip(fired, rules) if any(c.variable.name == out for c in r.consequents)]
+            assigns = [any(c.variable.name == out for c in r.consequents) for r in rules]
+            mine = [f for f, yes in zip(fired, assigns, strict=True) if yes]
             if mine:  # an output no rule assigns is an error of its own
                 _collect(result, grid, ~nothing & ~np.broadcast_to(_any(mine), grid.shape), "output", out)
-    if any(_footprint(t) is not None for v in controller.inputs for t in v.terms if t.name in used.get(v.name, ())):
+    used_terms = [t for v in controller.inputs for t in v.terms if t.name in used.get(v.name, ())]
+    if any(_footprint(t) is not None for t in used_terms):
         upper = _any([grid.expr(r.antecedent, "upper")[0] for r in rules])
         lower = _any([grid.expr(r.antecedent, "lower")[0] for r in rules])
         _collect(result, grid, np.broadcast_to(upper & ~lower, grid.shape), "upper-only", None)
@@ -416,21 +455,25 @@ def analyze(controller: Controller, max_cells: int = MAX_CELLS) -> Coverage:
 
 
 def _collect(result: Coverage, grid: _Grid, mask: np.ndarray, kind: str, output: str | None) -> None:
+    """Add the True cells of `mask` to `result` as regions of `kind`."""
     boxes, truncated = _boxes(np.ascontiguousarray(mask), MAX_REGIONS)
     result.regions += [_region(grid, lo, hi, kind, output) for lo, hi in boxes]
     result.truncated |= truncated
 
 
 def _approximation_notes(controller: Controller, rules: list[Rule]) -> list[str]:
+    """Notes for operators whose positivity or fullness needs the values (see the module docstring)."""
     notes = []
     settings = controller.settings
     kinds = {_kinds(r.antecedent, False) for r in rules}
     if settings.t_norm in _APPROX_AND and any("and" in k for k in kinds):
-        notes.append(f"coverage of controller '{controller.name}' is approximate: with 'and {settings.t_norm}' a "
-                     "conjunction is taken to fire wherever all its operands are positive, so holes may be missed")
+        notes.append(f"coverage of controller '{controller.name}' is approximate: with "
+                     f"'and {settings.t_norm}' a conjunction is taken to fire wherever all its operands are "
+                     "positive, so holes may be missed")
     if settings.s_norm in _APPROX_OR_FULL and any("or-under-not" in k for k in kinds):
-        notes.append(f"coverage of controller '{controller.name}' is approximate: with 'or {settings.s_norm}' a "
-                     "disjunction under 'not' is taken as full only where one operand is full")
+        notes.append(f"coverage of controller '{controller.name}' is approximate: with "
+                     f"'or {settings.s_norm}' a disjunction under 'not' is taken as full only where one "
+                     "operand is full")
     return notes
 
 

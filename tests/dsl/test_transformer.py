@@ -156,3 +156,33 @@ def test_all_problems_are_reported_at_once():
         reduce kmm
     }""")
     assert [d.span.line for d in diagnostics] == [2, 3, 3, 4]
+
+
+def test_non_finite_resolution_is_a_diagnostic_not_a_crash():
+    _, diagnostics = build("controller c { defuzzify centroid(resolution: inf) }")
+    assert [d.message for d in diagnostics] == ["centroid resolution must be a whole number >= 2"]
+
+
+def test_per_side_lag_may_decrease():
+    doc, diagnostics = build("controller c { input x in [0, 10] { A = triangle(0, 5, 10) fou lower scale 0.9 lag [0.75, 0] } }")
+    assert diagnostics == []
+    assert doc.controllers[0].inputs[0].terms[0].fou.lag == (0.75, 0.0)
+
+
+@pytest.mark.parametrize(
+    "text,                                                                                  label",
+    [
+        ("controller c { output y in [0, 1] { a = 0 } rules { if d is near y is a } }",      "needs 'then'"),
+        ("controller c {\n rules {\n if a is b then c is d\n if a is b c is d } }",            "needs 'then'"),
+        ("system s { input x in [0, 1] layer l { a = c(x = y) } }",                          "'PORT <- SIGNAL'"),
+        ("controller c { input x in [0, 1] { A = triangle(0, 0, 1) }\n",                     "'}' is missing"),
+        ("controller c { input x in [0 1] { } }",                                            "'[lo, hi]'"),
+    ],
+)
+def test_friendly_syntax_messages_at_any_depth(text, label):
+    from fuzzyrules.dsl.parser import parse_text
+    from fuzzyrules.errors import DslSyntaxError
+
+    with pytest.raises(DslSyntaxError) as info:
+        parse_text(text, "t.rules")
+    assert label in info.value.diagnostics[0].message

@@ -49,7 +49,9 @@ def diagnostics(text: str) -> list[Diagnostic]:
 def find(text: str, substring: str, severity: str = "error") -> Diagnostic:
     """The one diagnostic of `severity` whose message contains `substring`."""
     found = [d for d in diagnostics(text) if substring in d.message and d.severity == severity]
-    assert len(found) == 1, [f"{d.span.line}:{d.span.column} {d.severity} {d.message}" for d in diagnostics(text)]
+    assert len(found) == 1, [
+        f"{d.span.line}:{d.span.column} {d.severity} {d.message}" for d in diagnostics(text)
+    ]
     return found[0]
 
 
@@ -77,13 +79,17 @@ def test_duplicate_variable_across_inputs_and_outputs():
 
 
 def test_duplicate_term():
-    text = CONTROLLER.replace("far = triangle(4, 10, 10)", "far = triangle(4, 10, 10) near = triangle(0, 1, 2)")
+    text = CONTROLLER.replace(
+        "far = triangle(4, 10, 10)", "far = triangle(4, 10, 10) near = triangle(0, 1, 2)"
+    )
     d = find(text, "duplicate term 'near'")
     assert at(d) == (2, 77) and "variable 'd'" in d.message and "line 2" in d.hint
 
 
 def test_duplicate_layer_instance_and_system_ports():
-    text = SENSOR_AND_MIX + """\
+    text = (
+        SENSOR_AND_MIX
+        + """\
 system s {
     input x, x in [0, 100]
     layer l { p = sensor(d <- x) }
@@ -91,6 +97,7 @@ system s {
     output o <- p.I, o <- p.I
 }
 """
+    )
     assert at(find(text, "duplicate system input 'x'")) == (18, 14)
     assert at(find(text, "duplicate layer 'l'")) == (20, 11)
     d = find(text, "duplicate instance 'p'")
@@ -171,7 +178,9 @@ def test_table_axes_must_be_inputs_and_outputs_outputs():
 
 
 def test_table_unknown_terms_at_their_cells():
-    text = TABLE.replace("           L   H", "           L   HH").replace("        H  o   z", "        X  o   w")
+    text = TABLE.replace("           L   H", "           L   HH").replace(
+        "        H  o   z", "        X  o   w"
+    )
     assert at(find(text, "unknown term 'HH' for variable 'b'")) == (6, 16)
     assert at(find(text, "unknown term 'X' for variable 'a'")) == (8, 9)
     assert at(find(text, "unknown term 'w' for variable 'y'")) == (8, 16)
@@ -194,7 +203,9 @@ def test_default_for_an_unknown_output_and_a_missing_one():
 
 
 def test_defaults_turn_coverage_holes_into_notes():
-    text = TABLE.replace("        H  o   z", "        H  o   -").replace("    table", "    when no rule fires: y = 0\n    table")
+    text = TABLE.replace("        H  o   z", "        H  o   -").replace(
+        "    table", "    when no rule fires: y = 0\n    table"
+    )
     assert diagnostics(text) == []
     notes = [d for d in read_text(text, "t.rules").diagnostics if d.severity == "note"]
     assert len(notes) == 1 and "no rule fires" in notes[0].message and "defaults apply" in notes[0].hint
@@ -224,13 +235,28 @@ def with_far(shape_and_fou: str) -> str:
 @pytest.mark.parametrize(
     ("far", "message"),
     [
-        ("triangle(4, 10, 10) fou sigma [1, 2]", "'fou sigma' needs a gaussian term, but term 'far' is a triangle"),
+        (
+            "triangle(4, 10, 10) fou sigma [1, 2]",
+            "'fou sigma' needs a gaussian term, but term 'far' is a triangle",
+        ),
         ("triangle(4, 10, 10) fou mean [9, 10]", "'fou mean' needs a gaussian term"),
-        ("gaussian(10, 3) fou width x[0.5, 2]", "'fou width' needs a triangle or trapezoid term, but term 'far' is"),
-        ("gaussian(10, 3) fou sigma [1, 2]", "sigma interval [1, 2] of term 'far' must contain its nominal sigma 3"),
+        (
+            "gaussian(10, 3) fou width x[0.5, 2]",
+            "'fou width' needs a triangle or trapezoid term, but term 'far' is",
+        ),
+        (
+            "gaussian(10, 3) fou sigma [1, 2]",
+            "sigma interval [1, 2] of term 'far' must contain its nominal sigma 3",
+        ),
         ("gaussian(10, 3) fou sigma [0, 4]", "sigma interval [0, 4] of term 'far' must have lo > 0"),
-        ("gaussian(10, 3) fou mean [8, 9]", "mean interval [8, 9] of term 'far' must contain its nominal mean 10"),
-        ("triangle(4, 10, 10) fou width x[1.1, 2]", "width factors x[1.1, 2] of term 'far' must satisfy 0 < lo"),
+        (
+            "gaussian(10, 3) fou mean [8, 9]",
+            "mean interval [8, 9] of term 'far' must contain its nominal mean 10",
+        ),
+        (
+            "triangle(4, 10, 10) fou width x[1.1, 2]",
+            "width factors x[1.1, 2] of term 'far' must satisfy 0 < lo",
+        ),
         ("triangle(4, 10, 10) fou width x[0, 2]", "width factors x[0, 2]"),
         ("triangle(4, 10, 10) fou width x[0.5, 0.9]", "width factors x[0.5, 0.9]"),
     ],
@@ -241,23 +267,32 @@ def test_fou_problems_point_at_the_footprint(far, message):
 
 
 def test_valid_footprints_are_quiet():
-    for far in ("gaussian(10, 3) fou sigma [2, 4]", "gaussian(10, 3) fou mean [9, 10]",
-                "triangle(4, 10, 10) fou width x[0.9, 1.5]", "triangle(4, 10, 10) fou lower scale 0.8 lag 0.1",
-                "triangle(4, 10, 10) fou lower triangle(5, 10, 10, height: 0.8) upper triangle(3, 10, 10)"):
+    for far in (
+        "gaussian(10, 3) fou sigma [2, 4]",
+        "gaussian(10, 3) fou mean [9, 10]",
+        "triangle(4, 10, 10) fou width x[0.9, 1.5]",
+        "triangle(4, 10, 10) fou lower scale 0.8 lag 0.1",
+        "triangle(4, 10, 10) fou lower triangle(5, 10, 10, height: 0.8) upper triangle(3, 10, 10)",
+    ):
         assert diagnostics(with_far(far)) == [], far
 
 
 def test_explicit_lower_above_upper_reports_the_first_x():
-    d = find(with_far("triangle(4, 10, 10) fou lower triangle(3, 10, 10) upper triangle(4, 10, 10)"),
-             "lower membership of term 'far' exceeds its upper at x=")
+    d = find(
+        with_far("triangle(4, 10, 10) fou lower triangle(3, 10, 10) upper triangle(4, 10, 10)"),
+        "lower membership of term 'far' exceeds its upper at x=",
+    )
     assert at(d) == (2, 81)
     x = float(d.message.split("x=")[1].split()[0])
     assert 3 < x <= 3.01  # the first grid point above the lower's foot (grid step 0.005)
 
 
 def test_nominal_leaving_its_explicit_footprint_is_a_warning():
-    d = find(with_far("triangle(4, 10, 10) fou lower triangle(5, 10, 10) upper triangle(4.5, 10, 10)"),
-             "nominal shape of term 'far' leaves its footprint at x=", "warning")
+    d = find(
+        with_far("triangle(4, 10, 10) fou lower triangle(5, 10, 10) upper triangle(4.5, 10, 10)"),
+        "nominal shape of term 'far' leaves its footprint at x=",
+        "warning",
+    )
     assert at(d) == (2, 57)
 
 
@@ -270,8 +305,11 @@ def test_term_never_positive_on_its_universe():
 
 
 def test_peak_outside_the_universe_is_a_warning_but_a_shoulder_is_fine():
-    d = find(with_far("triangle(4, 11, 12)"), "peak of term 'far' (x=11) lies outside the universe [0, 10]",
-             "warning")
+    d = find(
+        with_far("triangle(4, 11, 12)"),
+        "peak of term 'far' (x=11) lies outside the universe [0, 10]",
+        "warning",
+    )
     assert at(d) == (2, 51)
     assert diagnostics(with_far("trapezoid(4, 10, 12, 12)")) == []
     assert diagnostics(with_far("sshape(4, 10)")) == []
@@ -284,7 +322,9 @@ def test_zero_width_universe():
 
 
 def test_crisp_output_value_outside_its_universe():
-    d = find(CONTROLLER.replace("b = 1 }", "b = 2 }"), "value 2 of term 'b' lies outside the universe", "warning")
+    d = find(
+        CONTROLLER.replace("b = 1 }", "b = 2 }"), "value 2 of term 'b' lies outside the universe", "warning"
+    )
     assert at(d) == (3, 33)
 
 
@@ -293,8 +333,9 @@ def test_crisp_output_value_outside_its_universe():
 
 def test_unused_terms_and_inputs():
     text = CONTROLLER.replace("output y", "input e in [0, 1] { lo = triangle(0, 0, 1) }\n    output y")
-    text = text.replace("{ a = 0, b = 1 }", "{ a = 0, b = 1, c = 2 }").replace("far = triangle(4, 10, 10)",
-                                                                           "far = triangle(4, 10, 10) mid = triangle(2, 5, 8)")
+    text = text.replace("{ a = 0, b = 1 }", "{ a = 0, b = 1, c = 2 }").replace(
+        "far = triangle(4, 10, 10)", "far = triangle(4, 10, 10) mid = triangle(2, 5, 8)"
+    )
     assert at(find(text, "input 'e' of controller 'c' is not used by any rule", "warning")) == (3, 11)
     assert at(find(text, "term 'mid' of input 'd' is never used", "warning")) == (2, 77)
     assert at(find(text, "term 'c' of output 'y' is never used", "warning")) == (4, 40)
@@ -312,8 +353,10 @@ def test_shared_terms_are_unused_only_when_no_variable_uses_them():
 
 
 def test_duplicate_rule_even_with_operands_swapped():
-    text = SENSOR_AND_MIX.replace("if a is hi or b is hi then m is o",
-                                  "if a is hi or b is hi then m is o\n        if b is lo and a is lo then m is z")
+    text = SENSOR_AND_MIX.replace(
+        "if a is hi or b is hi then m is o",
+        "if a is hi or b is hi then m is o\n        if b is lo and a is lo then m is z",
+    )
     d = find(text, "duplicate rule in controller 'mix'", "warning")
     assert at(d) == (15, 9) and "line 13" in d.hint
 
@@ -326,7 +369,9 @@ def test_contradictory_rules_between_a_table_and_a_rule():
 
 # ---------------------------------------------------------------- systems
 
-SYSTEM = SENSOR_AND_MIX + """\
+SYSTEM = (
+    SENSOR_AND_MIX
+    + """\
 system s {
     input x0, x1 in [0, 100]
     layer sensors { s0 = sensor(d <- x0) s1 = sensor(d <- x1) }
@@ -334,6 +379,7 @@ system s {
     output out <- t.m
 }
 """
+)
 
 
 def test_clean_system():
@@ -385,7 +431,9 @@ def test_reading_from_a_later_layer():
 def test_mismatched_ranges_are_warnings():
     text = SYSTEM.replace("x0, x1 in [0, 100]", "x0, x1 in [0, 200]").replace("a <- s0.I", "a <- 0.5")
     text = text.replace("output I in [0, 1]", "output I in [0, 2]")
-    d = find(text, "signal 'x0' in [0, 200] does not fit input 'd' of controller 'sensor' in [0, 100]", "warning")
+    d = find(
+        text, "signal 'x0' in [0, 200] does not fit input 'd' of controller 'sensor' in [0, 100]", "warning"
+    )
     assert at(d) == (19, 33)
     d = find(text, "signal 's1.I' in [0, 2] does not fit input 'b' of controller 'mix' in [0, 1]", "warning")
     assert at(d) == (20, 35)
@@ -397,7 +445,9 @@ def test_mismatched_ranges_are_warnings():
 def test_names_from_used_documents_are_visible(tmp_path):
     (tmp_path / "lib.rules").write_text(SENSOR_AND_MIX)
     main = tmp_path / "main.rules"
-    main.write_text('use "lib.rules"\n' + SYSTEM[len(SENSOR_AND_MIX):].replace("sensor(d <- x1)", "sensr(d <- x1)"))
+    main.write_text(
+        'use "lib.rules"\n' + SYSTEM[len(SENSOR_AND_MIX) :].replace("sensor(d <- x1)", "sensr(d <- x1)")
+    )
     from fuzzyrules.loader import read
 
     found = [d for d in read(main).diagnostics if d.severity != "note"]

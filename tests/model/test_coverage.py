@@ -37,7 +37,12 @@ def one_input(terms: str, rules: str, universe: str = "[0, 5]", settings_: str =
 
 def test_pieces_are_points_and_open_intervals():
     assert pieces([1, 3, 3, 7], 0, 5) == [
-        Piece(0, 0, 0), Piece(0, 1, 0.5), Piece(1, 1, 1), Piece(1, 3, 2), Piece(3, 3, 3), Piece(3, 5, 4),
+        Piece(0, 0, 0),
+        Piece(0, 1, 0.5),
+        Piece(1, 1, 1),
+        Piece(1, 3, 2),
+        Piece(3, 3, 3),
+        Piece(3, 5, 4),
         Piece(5, 5, 5),
     ]
     assert pieces([2], 2, 2) == [Piece(2, 2, 2)]
@@ -51,29 +56,44 @@ def test_pieces_are_points_and_open_intervals():
 
 
 def test_full_coverage_has_no_region():
-    text = one_input("L = triangle(0, 0, 5) M = triangle(0, 2.5, 5) H = triangle(0, 5, 5)",
-                     "if x is L then y is a  if x is M then y is b  if x is H then y is b")
+    text = one_input(
+        "L = triangle(0, 0, 5) M = triangle(0, 2.5, 5) H = triangle(0, 5, 5)",
+        "if x is L then y is a  if x is M then y is b  if x is H then y is b",
+    )
     assert regions(text) == []
     assert [d for d in read_text(text, "t.rules").diagnostics if d.code == "coverage"] == []
 
 
 def test_hole_between_two_triangles_is_closed():
-    text = one_input("A = triangle(0, 1, 2) B = triangle(3, 4, 5)", "if x is A then y is a  if x is B then y is b")
+    text = one_input(
+        "A = triangle(0, 1, 2) B = triangle(3, 4, 5)", "if x is A then y is a  if x is B then y is b"
+    )
     # both feet are zeros, and so are the universe ends
     assert regions(text) == ["x=0 (region x = 0)", "x=2.5 (region x in [2, 3])", "x=5 (region x = 5)"]
-    inner = one_input("A = triangle(0, 1, 2) B = triangle(3, 4, 5)", "if x is A then y is a  if x is B then y is b",
-                      "[0.5, 4.5]")
+    inner = one_input(
+        "A = triangle(0, 1, 2) B = triangle(3, 4, 5)",
+        "if x is A then y is a  if x is B then y is b",
+        "[0.5, 4.5]",
+    )
     assert regions(inner) == ["x=2.5 (region x in [2, 3])"]
     warned = [d for d in read_text(inner, "t.rules").diagnostics if d.code == "coverage"]
-    assert len(warned) == 1 and warned[0].severity == "warning" and (warned[0].span.line, warned[0].span.column) == (1, 12)
+    assert (
+        len(warned) == 1
+        and warned[0].severity == "warning"
+        and (warned[0].span.line, warned[0].span.column) == (1, 12)
+    )
     assert warned[0].message == "no rule fires in controller 'c' for x=2.5 (region x in [2, 3])"
     assert "when no rule fires" in warned[0].hint
 
 
 def test_shoulders_are_closed_at_their_point():
-    text = one_input("A = triangle(0, 0, 2) B = triangle(2, 5, 5)", "if x is A then y is a  if x is B then y is b")
+    text = one_input(
+        "A = triangle(0, 0, 2) B = triangle(2, 5, 5)", "if x is A then y is a  if x is B then y is b"
+    )
     assert regions(text) == ["x=2 (region x = 2)"]
-    text = one_input("A = trapezoid(0, 0, 2, 2) B = trapezoid(2, 2, 5, 5)", "if x is A then y is a  if x is B then y is b")
+    text = one_input(
+        "A = trapezoid(0, 0, 2, 2) B = trapezoid(2, 2, 5, 5)", "if x is A then y is a  if x is B then y is b"
+    )
     assert regions(text) == []
 
 
@@ -92,26 +112,39 @@ def test_empty_table_cell_makes_a_hole():
 
 def test_not_maps_positive_to_not_full():
     # not A is 0 exactly where A is full: on the closed core of the rectangle
-    assert regions(one_input("A = rectangle(2, 4)", "if x is not A then y is a", "[0, 10]")) == ["x=3 (region x in [2, 4])"]
-    assert regions(one_input("A = triangle(0, 2.5, 5)", "if not (x is A) then y is a")) == ["x=2.5 (region x = 2.5)"]
+    assert regions(one_input("A = rectangle(2, 4)", "if x is not A then y is a", "[0, 10]")) == [
+        "x=3 (region x in [2, 4])"
+    ]
+    assert regions(one_input("A = triangle(0, 2.5, 5)", "if not (x is A) then y is a")) == [
+        "x=2.5 (region x = 2.5)"
+    ]
     # a term of height < 1 is never full, so its complement is positive everywhere
     assert regions(one_input("A = triangle(0, 2.5, 5, height: 0.9)", "if x is not A then y is a")) == []
     # double negation and other hedges keep the term's own zeros
     assert regions(one_input("A = triangle(0, 2.5, 5)", "if x is very not not A then y is a")) == [
-        "x=0 (region x = 0)", "x=5 (region x = 5)"]
+        "x=0 (region x = 0)",
+        "x=5 (region x = 5)",
+    ]
 
 
 def test_gaussians_never_leave_a_gap_even_where_they_underflow():
-    text = one_input("A = gaussian(0, 0.1) B = gaussian(1000, 1)", "if x is A then y is a  if x is B then y is b",
-                     "[0, 1000]")
-    assert float(KERNELS["gaussian"](500.0, mean=0, sigma=0.1)) == 0.0  # the value underflows, the set does not
+    text = one_input(
+        "A = gaussian(0, 0.1) B = gaussian(1000, 1)",
+        "if x is A then y is a  if x is B then y is b",
+        "[0, 1000]",
+    )
+    assert (
+        float(KERNELS["gaussian"](500.0, mean=0, sigma=0.1)) == 0.0
+    )  # the value underflows, the set does not
     assert regions(text) == []
     text = one_input("A = gaussian(0, 0.1)", "if x is very A then y is a", "[0, 1000]")
     assert regions(text) == []
 
 
 def test_zero_weight_rules_never_fire():
-    text = one_input("A = triangle(0, 0, 5) B = triangle(0, 5, 5)", "if x is A then y is a  if x is B then y is b with 0")
+    text = one_input(
+        "A = triangle(0, 0, 5) B = triangle(0, 5, 5)", "if x is A then y is a  if x is B then y is b with 0"
+    )
     assert regions(text) == ["x=5 (region x = 5)"]
 
 
@@ -180,21 +213,27 @@ def test_drastic_conjunction_needs_all_but_one_operand_full():
 }"""
     # positive only where one operand is 1: on the cross a = 1 or b = 1 (minus the universe ends)
     holes = analyze(controller(text)).of_kind("no-fire")
+
     def uncovered(a, b):
         return any(r.contains({"a": a, "b": b}) for r in holes)
+
     assert uncovered(0.5, 0.5) and uncovered(1.5, 1.5) and uncovered(1, 0) and uncovered(0, 1)
     assert not uncovered(1, 0.5) and not uncovered(1.5, 1) and not uncovered(1, 1)
 
 
 def test_too_many_cells_is_a_note():
-    text = one_input("A = triangle(0, 1, 2) B = triangle(3, 4, 5)", "if x is A then y is a  if x is B then y is b")
+    text = one_input(
+        "A = triangle(0, 1, 2) B = triangle(3, 4, 5)", "if x is A then y is a  if x is B then y is b"
+    )
     result = analyze(controller(text), max_cells=5)
     assert not result.checked and result.regions == []
     assert "not checked" in result.notes[0] and "11 cells" in result.notes[0] and "x 11" in result.notes[0]
 
 
 def test_unknown_names_are_skipped():
-    loaded = read_text(one_input("A = triangle(0, 0, 5)", "if x is A then y is a  if x is Q then y is b"), "t.rules")
+    loaded = read_text(
+        one_input("A = triangle(0, 0, 5)", "if x is A then y is a  if x is Q then y is b"), "t.rules"
+    )
     assert sorted(d.code for d in loaded.diagnostics if d.severity != "note") == ["coverage", "unknown-term"]
 
 
@@ -202,8 +241,11 @@ def test_unknown_names_are_skipped():
 
 
 def test_width_footprint_creates_an_upper_only_region():
-    text = one_input("A = trapezoid(0, 0, 1, 2) fou width x[0.5, 1.5]  B = trapezoid(2, 3, 4, 4) fou width x[0.5, 1.5]",
-                     "if x is A then y is a  if x is B then y is b", "[0, 4]")
+    text = one_input(
+        "A = trapezoid(0, 0, 1, 2) fou width x[0.5, 1.5]  B = trapezoid(2, 3, 4, 4) fou width x[0.5, 1.5]",
+        "if x is A then y is a  if x is B then y is b",
+        "[0, 4]",
+    )
     assert regions(text) == ["x=2 (region x = 2)"]
     assert regions(text, "upper-only") == ["x=2.25 (region x in [1.5, 2.5])"]
     found = [d for d in read_text(text, "t.rules").diagnostics if "only upper firing" in d.message]
@@ -211,31 +253,41 @@ def test_width_footprint_creates_an_upper_only_region():
 
 
 def test_lagged_lower_membership_uses_its_level_crossings():
-    text = one_input("A = triangle(0, 0, 4) fou lower scale 0.9 lag [0.2, 0.5] "
-                     "B = triangle(0, 4, 4) fou lower scale 1 lag [0.75, 0.8]",
-                     "if x is A then y is a  if x is B then y is b", "[0, 4]")
+    text = one_input(
+        "A = triangle(0, 0, 4) fou lower scale 0.9 lag [0.2, 0.5] "
+        "B = triangle(0, 4, 4) fou lower scale 1 lag [0.75, 0.8]",
+        "if x is A then y is a  if x is B then y is b",
+        "[0, 4]",
+    )
     assert regions(text) == []
     # lower A > 0 where 1 - x/4 > 0.5 (x < 2); lower B > 0 where x/4 > 0.75 (x > 3)
     assert regions(text, "upper-only") == ["x=2.5 (region x in [2, 3])"]
 
 
 def test_not_swaps_lower_and_upper():
-    text = one_input("A = triangle(2, 5, 8) fou lower triangle(3, 5, 7, height: 0.8) upper triangle(1, 5, 9)",
-                     "if x is not A then y is a", "[0, 10]")
+    text = one_input(
+        "A = triangle(2, 5, 8) fou lower triangle(3, 5, 7, height: 0.8) upper triangle(1, 5, 9)",
+        "if x is not A then y is a",
+        "[0, 10]",
+    )
     assert regions(text) == ["x=5 (region x = 5)"]
     # upper(not A) = 1 - lower(A) >= 0.2 everywhere; lower(not A) = 1 - upper(A) is 0 at 5
     assert regions(text, "upper-only") == ["x=5 (region x = 5)"]
 
 
 def test_sigma_footprints_leave_no_upper_only_region():
-    text = one_input("A = gaussian(0, 1) fou sigma [0.5, 2]  B = gaussian(5, 1) fou sigma [0.5, 2]",
-                     "if x is A then y is a  if x is B then y is b")
+    text = one_input(
+        "A = gaussian(0, 1) fou sigma [0.5, 2]  B = gaussian(5, 1) fou sigma [0.5, 2]",
+        "if x is A then y is a  if x is B then y is b",
+    )
     assert regions(text) == [] and regions(text, "upper-only") == []
 
 
 # ---------------------------------------------------------------- property: analysis == dense sampling
 
-STEP = 0.5  # every shape parameter is a multiple of STEP, so every hole holds a sample point or is a breakpoint
+STEP = (
+    0.5  # every shape parameter is a multiple of STEP, so every hole holds a sample point or is a breakpoint
+)
 
 
 @st.composite
@@ -253,7 +305,9 @@ def controllers(draw):
         props = []
         for i, terms in enumerate(inputs):
             if n_inputs == 1 or draw(st.booleans()) or (i == n_inputs - 1 and not props):
-                props.append((i, draw(st.integers(0, len(terms) - 1)), draw(st.booleans()) and draw(st.booleans())))
+                props.append(
+                    (i, draw(st.integers(0, len(terms) - 1)), draw(st.booleans()) and draw(st.booleans()))
+                )
         rules.append((props, draw(st.sampled_from(["and", "or"]))))
     return inputs, rules
 
@@ -261,11 +315,14 @@ def controllers(draw):
 def _text(inputs, rules) -> str:
     decl = "\n".join(
         f"    input x{i} in [0, 10] {{ "
-        + " ".join(f"T{k} = triangle({a:g}, {b:g}, {c:g})" for k, (a, b, c) in enumerate(terms)) + " }"
+        + " ".join(f"T{k} = triangle({a:g}, {b:g}, {c:g})" for k, (a, b, c) in enumerate(terms))
+        + " }"
         for i, terms in enumerate(inputs)
     )
     body = "\n".join(
-        "        if " + f" {op} ".join(f"x{i} is {'not ' if neg else ''}T{k}" for i, k, neg in props) + " then y is a"
+        "        if "
+        + f" {op} ".join(f"x{i} is {'not ' if neg else ''}T{k}" for i, k, neg in props)
+        + " then y is a"
         for props, op in rules
     )
     return f"controller p {{\n{decl}\n    output y in [0, 1] {{ a = 0 }}\n    rules {{\n{body}\n    }}\n}}\n"
@@ -303,15 +360,20 @@ def test_analysis_agrees_with_dense_sampling(case):
         for i, g in enumerate(grid):
             b = region.bounds[f"x{i}"]
             if not b.anywhere:
-                mask &= ((g > b.lo) | (b.closed_lo & (g == b.lo))) & ((g < b.hi) | (b.closed_hi & (g == b.hi)))
+                mask &= ((g > b.lo) | (b.closed_lo & (g == b.lo))) & (
+                    (g < b.hi) | (b.closed_hi & (g == b.hi))
+                )
         inside |= mask
     assert np.array_equal(inside, zero)
 
 
 @pytest.mark.parametrize("universe", ["[0, 10]", "[-5, 15]"])
 def test_examples_lie_inside_their_regions(universe):
-    text = one_input("A = triangle(0, 1, 2) B = triangle(3, 4, 5) C = triangle(7, 8, 9)",
-                     "if x is A then y is a  if x is B then y is b  if x is C then y is b", universe)
+    text = one_input(
+        "A = triangle(0, 1, 2) B = triangle(3, 4, 5) C = triangle(7, 8, 9)",
+        "if x is A then y is a  if x is B then y is b  if x is C then y is b",
+        universe,
+    )
     for region in analyze(controller(text)).regions:
         assert region.contains(region.example)
 
@@ -323,7 +385,9 @@ def it2_controllers(draw):
         abc = sorted(draw(st.lists(st.integers(-4, 24), min_size=3, max_size=3)))
         lo, hi = draw(st.sampled_from([0.5, 1.0])), draw(st.sampled_from([1.0, 1.5, 2.0]))
         terms.append((tuple(v * STEP for v in abc), (lo, hi)))
-    rules = [(draw(st.integers(0, len(terms) - 1)), draw(st.booleans())) for _ in range(draw(st.integers(1, 4)))]
+    rules = [
+        (draw(st.integers(0, len(terms) - 1)), draw(st.booleans())) for _ in range(draw(st.integers(1, 4)))
+    ]
     return terms, rules
 
 
@@ -333,8 +397,10 @@ def test_upper_only_regions_agree_with_dense_sampling(case):
     from fuzzyrules.compile.fou import interval_pair
 
     terms, rules = case
-    decl = " ".join(f"T{k} = triangle({a:g}, {b:g}, {c:g}) fou width x[{lo:g}, {hi:g}]"
-                    for k, ((a, b, c), (lo, hi)) in enumerate(terms))
+    decl = " ".join(
+        f"T{k} = triangle({a:g}, {b:g}, {c:g}) fou width x[{lo:g}, {hi:g}]"
+        for k, ((a, b, c), (lo, hi)) in enumerate(terms)
+    )
     body = "  ".join(f"if x is {'not ' if neg else ''}T{k} then y is a" for k, neg in rules)
     ctrl = controller(one_input(decl, body, "[0, 10]"))
     xs = np.arange(0, 2001) / 200
@@ -349,3 +415,20 @@ def test_upper_only_regions_agree_with_dense_sampling(case):
     found = analyze(ctrl).of_kind("upper-only")
     inside = np.array([any(r.contains({"x": float(x)}) for r in found) for x in xs])
     assert np.array_equal(inside, expected)
+
+
+def test_a_sigmoid_is_never_full_even_where_it_rounds_to_one():
+    text = one_input("S = sigmoid(5, 10)", "if x is not S then y is a", "[0, 100]")
+    assert float(KERNELS["sigmoid"](100.0, slope=10, inflection=5)) == 1.0
+    assert regions(text) == []
+    assert regions(one_input("G = gaussian(2, 1)", "if x is not G then y is a")) == ["x=2 (region x = 2)"]
+
+
+def test_unbounded_universes():
+    text = one_input(
+        "A = zshape(0, 1) B = sshape(2, 3)", "if x is A then y is a  if x is B then y is b", "[-inf, inf]"
+    )
+    assert regions(text) == ["x=1.5 (region x in [1, 2])"]
+    result = analyze(controller(text))
+    assert all(np.isfinite(list(r.example.values())).all() for r in result.regions)
+    assert [d.severity for d in read_text(text, "t.rules").diagnostics] == ["warning"]

@@ -35,7 +35,10 @@ class Expected:
 
     def matches(self, d: Diagnostic) -> bool:
         return (d.severity, d.span.line if d.span else 0, d.span.column if d.span else 0) == (
-            self.severity, self.line, self.column) and self.message in d.message
+            self.severity,
+            self.line,
+            self.column,
+        ) and self.message in d.message
 
 
 def expectations(path: Path) -> list[Expected]:
@@ -49,8 +52,12 @@ def expectations(path: Path) -> list[Expected]:
 
 
 def shown(diagnostics: list[Diagnostic]) -> str:
-    return "\n".join(f"  {d.severity} {d.span.line}:{d.span.column} {d.message} | {d.hint}" if d.span else
-                     f"  {d.severity} {d.message}" for d in diagnostics)
+    return "\n".join(
+        f"  {d.severity} {d.span.line}:{d.span.column} {d.message} | {d.hint}"
+        if d.span
+        else f"  {d.severity} {d.message}"
+        for d in diagnostics
+    )
 
 
 def test_the_folder_has_enough_cases():
@@ -89,7 +96,11 @@ def test_unknown_names_suggest_a_close_name_when_there_is_one():
     checked = 0
     for path in CASES:
         for d in read(path).diagnostics:
-            if d.message.startswith("unknown ") and d.code.startswith("unknown") and _close_name_exists(d.message):
+            if (
+                d.message.startswith("unknown ")
+                and d.code.startswith("unknown")
+                and _close_name_exists(d.message)
+            ):
                 assert "did you mean" in (d.hint or ""), f"{path.name}: {d.message} | {d.hint}"
                 checked += 1
     assert checked >= 10
