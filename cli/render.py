@@ -10,7 +10,7 @@ from rich.tree import Tree
 from fuzzyrules.compile.controller import Explanation
 from fuzzyrules.errors import Diagnostic
 from fuzzyrules.model.document import Document
-from fuzzyrules.model.render import render_rule, render_variable, table_cells
+from fuzzyrules.model.render import render_expr, render_rule, render_variable, table_cells
 from fuzzyrules.model.system import Signal
 
 _STYLE = {"error": "bold red", "warning": "bold yellow", "note": "bold cyan"}
@@ -54,8 +54,9 @@ def summary(console: Console, document: Document) -> None:
             if source.kind == "table":
                 grid = table_cells(source)
                 outs = " / ".join(o.name for o in source.outputs)
-                table = Table(title=f"{source.row_variable.name} x {source.column_variable.name} -> {outs}",
-                              title_justify="left")
+                where = f" where {render_expr(source.condition)}" if source.condition is not None else ""
+                table = Table(title=escape(f"{source.row_variable.name} x {source.column_variable.name}{where} -> "
+                                           f"{outs}"), title_justify="left")
                 for head in grid[0]:
                     table.add_column(escape(head), justify="center")
                 for row in grid[1:]:

@@ -392,8 +392,9 @@ class _Build:
     _CELL = re.compile(r"[A-Za-z_]\w*(?:[ \t]*/[ \t]*[A-Za-z_]\w*)*|-|\S+")
 
     def table(self, tree: Tree) -> RuleTable:
-        row_var, col_var, *outputs, body = tree.children
+        row_var, col_var, condition, *outputs, body = tree.children
         outputs = tuple(self.ref(o) for o in outputs)
+        condition = self.expr(condition.children[0]) if condition is not None else None
         lines = self.table_lines(body)
         columns: tuple[Ref, ...] = ()
         rows = []
@@ -409,7 +410,7 @@ class _Build:
             for cells in row_lines:
                 rows.append(self.table_row(cells, columns, outputs, str(row_var), str(col_var)))
         return RuleTable(row_variable=self.ref(row_var), column_variable=self.ref(col_var), outputs=outputs,
-                         columns=columns, rows=tuple(rows), span=self.span(tree))
+                         columns=columns, rows=tuple(rows), condition=condition, span=self.span(tree))
 
     def table_lines(self, body: Token) -> list[list[tuple[str, Span]]]:
         """The body's non-empty lines as (token text, span) lists; comments dropped, braces removed."""

@@ -277,6 +277,10 @@ def _table(c: Controller, table: RuleTable) -> Out:
         out += problems
         outputs.append(var)
     out += duplicates(((o.name, o.span) for o in table.outputs), "table output")
+    if table.condition is not None:
+        for p in Rule(antecedent=table.condition, consequents=()).propositions():
+            var, problems = _input(c, p.variable, " in the table condition")
+            out += problems + _term(var, p.term)
     for col in table.columns:
         out += _term(cols, col) if col.name.isidentifier() else []  # a bad header cell is already reported
     for row in table.rows:

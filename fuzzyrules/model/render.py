@@ -84,7 +84,8 @@ def render_table(table: RuleTable) -> str:
     grid = table_cells(table)
     widths = [max(len(r[j]) if j < len(r) else 0 for r in grid) for j in range(max(map(len, grid)))]
     outputs = " / ".join(o.name for o in table.outputs)
-    lines = [f"table {table.row_variable.name} x {table.column_variable.name} -> {outputs}"]
+    where = f" where {render_expr(table.condition)}" if table.condition is not None else ""
+    lines = [f"table {table.row_variable.name} x {table.column_variable.name}{where} -> {outputs}"]
     lines += ["  " + "  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in grid]
     return "\n".join(lines)
 

@@ -103,22 +103,23 @@ class RuleTable(Node):
     outputs: tuple[Ref, ...]
     columns: tuple[Ref, ...]
     rows: tuple[TableRow, ...]
+    condition: Expr | None = None
 
     def rules(self) -> tuple[Rule, ...]:
-        """The table as rules: `if row is R and column is C then out_k is cell_k`, row by row."""
+        """The table as rules: `if row is R and column is C [and condition] then out_k is cell_k`, by rows."""
         rules = []
         for row in self.rows:
             for j, cell in enumerate(row.cells):
                 if not cell or j >= len(self.columns):
                     continue
                 span = row.cell_spans[j] if j < len(row.cell_spans) else row.span
-                antecedent = AndExpr(
-                    operands=(
-                        Proposition(variable=self.row_variable, term=row.label, span=row.label.span),
-                        Proposition(variable=self.column_variable, term=self.columns[j], span=self.columns[j].span),
-                    ),
-                    span=span,
+                operands = (
+                    Proposition(variable=self.row_variable, term=row.label, span=row.label.span),
+                    Proposition(variable=self.column_variable, term=self.columns[j], span=self.columns[j].span),
                 )
+                if self.condition is not None:
+                    operands += (self.condition,)
+                antecedent = AndExpr(operands=operands, span=span)
                 consequents = tuple(
                     Assignment(variable=out, term=term, span=term.span) for out, term in zip(self.outputs, cell)
                 )

@@ -186,3 +186,22 @@ def test_friendly_syntax_messages_at_any_depth(text, label):
     with pytest.raises(DslSyntaxError) as info:
         parse_text(text, "t.rules")
     assert label in info.value.diagnostics[0].message
+
+
+def test_table_condition_joins_every_cell():
+    doc, diagnostics = build("""controller c {
+        input a in [0, 1] { L = triangle(0, 0, 1)  H = triangle(0, 1, 1) }
+        input b in [0, 1] { L = triangle(0, 0, 1)  H = triangle(0, 1, 1) }
+        input g in [0, 1] { L = triangle(0, 0, 1)  H = triangle(0, 1, 1) }
+        output y in [0, 1] { lo = 0.1  hi = 0.9 }
+        table a x b where g is H -> y {
+               L   H
+            L  lo  hi
+            H  hi  -
+        }
+    }""")
+    assert diagnostics == []
+    rules = doc.controllers[0].rules()
+    assert len(rules) == 3
+    assert [[(p.variable.name, p.term.name) for p in r.propositions()] for r in rules][0] == [
+        ("a", "L"), ("b", "L"), ("g", "H")]
