@@ -55,8 +55,9 @@ def summary(console: Console, document: Document) -> None:
                 grid = table_cells(source)
                 outs = " / ".join(o.name for o in source.outputs)
                 where = f" where {render_expr(source.condition)}" if source.condition is not None else ""
-                table = Table(title=escape(f"{source.row_variable.name} x {source.column_variable.name}{where} -> "
-                                           f"{outs}"), title_justify="left")
+                console.print(f"  table {escape(source.row_variable.name)} x {escape(source.column_variable.name)}"
+                              f"{escape(where)} -> {escape(outs)}", highlight=False, soft_wrap=True)
+                table = Table()
                 for head in grid[0]:
                     table.add_column(escape(head), justify="center")
                 for row in grid[1:]:

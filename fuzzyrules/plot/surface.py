@@ -1,0 +1,312 @@
+"""Control surfaces: an output of a controller or system over one or two of its inputs, T1 vs IT2.
+
+`compute_surface` evaluates the T1 and the IT2 evaluator of the same file on one grid (the other inputs
+fixed); `surface_figure` draws three panels side by side: T1, IT2 (one colour scale, one colorbar) and
+IT2 - T1 (a diverging colormap centred at 0). With one plotted input the panels are line plots, the IT2
+one with its [y_l, y_r] band.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.colors import Normalize
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+
+import fuzzyrules.compile as fc
+from fuzzyrules.errors import CompileError, EvaluationError, error
+from fuzzyrules.model.controller import Controller
+from fuzzyrules.model.document import Document
+from fuzzyrules.model.system import System
+from fuzzyrules.model.variables import Variable
+from fuzzyrules.plot.membership import DPI, axis_label, find_entity
+from fuzzyrules.suggest import did_you_mean
+
+SURFACE_SIZE = (15.0, 4.5)
+"""Inches; at `DPI` a surface figure is 1800 x 540 pixels."""
+RESOLUTION = 81
+"""Default grid points per plotted axis."""
+
+
+@dataclass(frozen=True)
+class Surface:
+    """One output on a grid, T1 and IT2.
+
+    For two plotted inputs the arrays are (len(grid[1]), len(grid[0])): rows follow the second input
+    (the y axis), columns the first (the x axis). NaN marks points where no rule fires and the file has
+    no `when no rule fires` default.
+    """
+
+    entity: str
+    entity_kind: str  # "controller" or "system"
+    output: str
+    unit: str | None
+    axes: tuple[Variable, ...]  # the plotted inputs, 1 or 2
+    grid: tuple[np.ndarray, ...]  # their sample points
+    fixed: dict[str, float]  # the other inputs
+    t1: np.ndarray
+    it2: np.ndarray
+    it2_lo: np.ndarray | None  # [y_l, y_r] (controllers only)
+    it2_hi: np.ndarray | None
+    fou_scale: float
+    reducer: str | None
+    interval: bool  # whether the IT2 evaluator has any footprint (else IT2 == T1 exactly)
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def diff(self) -> np.ndarray:
+        """IT2 - T1."""
+        return self.it2 - self.t1
+
+
+# ---------------------------------------------------------------- evaluation
+
+
+def _inputs_of(entity: Controller | System) -> tuple[Variable, ...]:
+    return tuple(entity.inputs)
+
+
+def _output_unit(document: Document, entity: Controller | System, output: str) -> str | None:
+    if entity.kind == "controller":
+        return entity.variable(output).unit
+    source = next(o.source for o in entity.outputs if o.name.name == output)
+    instance = next((i for i in entity.instances() if i.name.name == source.instance), None)
+    definition = document.find(instance.controller.name) if instance is not None else None
+    variable = definition.variable(source.port) if definition is not None and definition.kind == "controller" else None
+    return variable.unit if variable is not None else None
+
+
+def _masked(call: Callable[[dict[str, np.ndarray]], tuple[np.ndarray, ...]], points: dict[str, np.ndarray],
+            n: int) -> tuple[np.ndarray, ...]:
+    """`call(points)` on flat arrays of n points; NaN where no rule fires (an EvaluationError), by bisection.
+
+    A grid where nothing fires anywhere re-raises the evaluator's first error.
+    """
+    errors: list[EvaluationError] = []
+
+    def run(pts: dict[str, np.ndarray], m: int) -> tuple[np.ndarray, ...] | None:
+        try:
+            return tuple(np.asarray(a, dtype=float).reshape(m) for a in call(pts))
+        except EvaluationError as e:
+            errors.append(e)
+            if m == 1:
+                return None
+        half = m // 2
+        parts = (run({k: v[:half] for k, v in pts.items()}, half), run({k: v[half:] for k, v in pts.items()}, m - half))
+        if parts[0] is None and parts[1] is None:
+            return None
+        width = len(parts[0] if parts[0] is not None else parts[1])
+        parts = [p if p is not None else (np.full(size, np.nan),) * width for p, size in zip(parts, (half, m - half))]
+        return tuple(np.concatenate([parts[0][i], parts[1][i]]) for i in range(width))
+
+    out = run(points, n)
+    if out is None:
+        raise errors[0]
+    return out
+
+
+def _check_options(entity, output: str, inputs: Sequence[str] | None, fix: Mapping[str, float] | None,
+                   resolution: int) -> tuple[tuple[Variable, ...], dict[str, float]]:
+    what = entity.kind
+    if output not in entity.output_names:
+        raise CompileError([error(f"{what} '{entity.name}' has no output '{output}' (outputs: "
+                                  f"{', '.join(entity.output_names) or 'none'})", None,
+                                  did_you_mean(output, entity.output_names))])
+    variables = {v.name: v for v in _inputs_of(entity)}
+    names = tuple(variables)
+    if not names:
+        raise CompileError([error(f"{what} '{entity.name}' has no inputs to plot over")])
+    if inputs is None:
+        chosen = names[:2]
+    else:
+        chosen = tuple(inputs)
+        if not 1 <= len(chosen) <= 2:
+            raise CompileError([error(f"plot over one or two inputs, got {len(chosen)}: {', '.join(chosen)}")])
+        if len(set(chosen)) != len(chosen):
+            raise CompileError([error(f"the plotted inputs must differ, got {', '.join(chosen)}")])
+        for name in chosen:
+            if name not in variables:
+                raise CompileError([error(f"{what} '{entity.name}' has no input '{name}' (inputs: {', '.join(names)})",
+                                          None, did_you_mean(name, names))])
+    if not isinstance(resolution, (int, np.integer)) or resolution < 2:
+        raise CompileError([error(f"the resolution must be an integer >= 2, got {resolution}")])
+    fixed = {}
+    for name, value in (fix or {}).items():
+        if name not in variables:
+            raise CompileError([error(f"{what} '{entity.name}' has no input '{name}' to fix (inputs: {', '.join(names)})",
+                                      None, did_you_mean(name, names))])
+        if name in chosen:
+            raise CompileError([error(f"input '{name}' is plotted along an axis: it cannot also be fixed")])
+        v = variables[name]
+        value = float(value)
+        if not np.isfinite(value) or not v.lo <= value <= v.hi:
+            raise CompileError([error(f"fixed value {name}={value:g} lies outside its universe [{v.lo:g}, {v.hi:g}]")])
+        fixed[name] = value
+    for name in names:
+        if name not in chosen and name not in fixed:
+            v = variables[name]
+            fixed[name] = 0.5 * (v.lo + v.hi)
+    return tuple(variables[n] for n in chosen), fixed
+
+
+def compute_surface(document: Document, name: str | None, output: str, *, inputs: Sequence[str] | None = None,
+                    fix: Mapping[str, float] | None = None, fou_scale: float = 1.0, resolution: int = RESOLUTION,
+                    reducer: str | None = None) -> Surface:
+    """Evaluate `output` of controller or system `name` as T1 and as IT2 on a grid.
+
+    Args:
+        document: a checked document.
+        name: the controller or system (None: the file's only one, or the only one with `output`).
+        output: the output to plot.
+        inputs: the one or two inputs along the axes (default: the first two).
+        fix: values of the other inputs (default: the middle of their universe).
+        fou_scale, reducer: passed to `fuzzyrules.compile` for the IT2 evaluator.
+        resolution: grid points per plotted axis.
+
+    Raises:
+        CompileError: unknown names, bad options; EvaluationError when no rule fires anywhere on the grid.
+    """
+    entity = find_entity(document, name, has=output)
+    axes, fixed = _check_options(entity, output, inputs, fix, resolution)
+    t1 = fc.compile(document, entity.name, "t1", fou_scale=fou_scale)
+    it2 = fc.compile(document, entity.name, "it2", fou_scale=fou_scale, reducer=reducer)
+    grid = tuple(np.linspace(v.lo, v.hi, int(resolution)) for v in axes)
+    mesh = np.meshgrid(*grid) if len(axes) == 2 else [grid[0]]
+    shape = mesh[0].shape
+    n = int(np.prod(shape))
+    points = {v.name: m.reshape(n) for v, m in zip(axes, mesh)}
+    points.update({k: np.full(n, v) for k, v in fixed.items()})
+
+    (y1,) = _masked(lambda p: (t1.evaluate(p)[output],), points, n)
+    lo = hi = None
+    if hasattr(it2, "evaluate_interval"):
+        def interval(p):
+            out, (a, b) = it2.evaluate(p)[output], it2.evaluate_interval(p)[output]
+            return out, a, b
+        y2, lo, hi = _masked(interval, points, n)
+        lo, hi = lo.reshape(shape), hi.reshape(shape)
+    else:
+        (y2,) = _masked(lambda p: (it2.evaluate(p)[output],), points, n)
+    notes = []
+    if np.isnan(y1).any() or np.isnan(y2).any():
+        notes.append("blank: no rule fires")
+    has_interval = _has_interval(it2)
+    if not has_interval:
+        notes.append("no footprint: IT2 = T1" if fou_scale > 0 else "fou_scale 0: IT2 = T1")
+    return Surface(entity.name, entity.kind, output, _output_unit(document, entity, output), axes, grid, fixed,
+                   y1.reshape(shape), y2.reshape(shape), lo, hi, float(fou_scale),
+                   getattr(it2, "reducer", None) if reducer is None else reducer, has_interval, tuple(notes))
+
+
+def _has_interval(ev) -> bool:
+    if hasattr(ev, "interval"):
+        return bool(ev.interval)
+    return any(bool(e.interval) for e in getattr(ev, "evaluators", {}).values())
+
+
+# ---------------------------------------------------------------- drawing
+
+
+def _range(*arrays: np.ndarray | None) -> tuple[float, float]:
+    values = [a[np.isfinite(a)] for a in arrays if a is not None]
+    values = [v for v in values if v.size]
+    if not values:
+        return -1.0, 1.0
+    lo, hi = float(min(v.min() for v in values)), float(max(v.max() for v in values))
+    if hi - lo <= 1e-12 * max(1.0, abs(lo), abs(hi)):
+        pad = max(1.0, abs(lo)) * 0.05
+        return lo - pad, hi + pad
+    return lo, hi
+
+
+def _contours(ax, x, y, z, norm: Normalize) -> None:
+    finite = z[np.isfinite(z)]
+    if finite.size == 0:
+        return
+    levels = MaxNLocator(10).tick_values(norm.vmin, norm.vmax)
+    levels = levels[(levels > finite.min()) & (levels < finite.max())]
+    if levels.size:
+        ax.contour(x, y, np.ma.masked_invalid(z), levels=levels, colors="k", linewidths=0.5, alpha=0.45)
+
+
+def _title(s: Surface) -> str:
+    over = " × ".join(v.name for v in s.axes)
+    unit = f" [{s.unit}]" if s.unit else ""
+    fixed = ", ".join(f"{k} = {v:g}" for k, v in s.fixed.items())
+    parts = [f"{s.entity_kind} {s.entity}: output {s.output}{unit} over {over}", f"fou_scale = {s.fou_scale:g}"]
+    if s.reducer and s.interval:
+        parts.append(f"reducer {s.reducer}")
+    if fixed:
+        parts.append(f"fixed {fixed}")
+    parts += list(s.notes)
+    return ",  ".join(parts[:1]) + "   (" + "; ".join(parts[1:]) + ")"
+
+
+def surface_figure_from(s: Surface) -> Figure:
+    """Draw a computed `Surface` (see `surface_figure`)."""
+    fig = Figure(figsize=SURFACE_SIZE, dpi=DPI, layout="constrained")
+    axs = fig.subplots(1, 3)
+    unit = f" [{s.unit}]" if s.unit else ""
+    titles = (f"T1 {s.output}", f"IT2 {s.output} (fou_scale = {s.fou_scale:g})", f"IT2 − T1 ({s.output})")
+    if len(s.axes) == 2:
+        x, y = s.grid
+        vmin, vmax = _range(s.t1, s.it2)
+        norm = Normalize(vmin, vmax)
+        cmap = colormaps["viridis"].with_extremes(bad="0.85")
+        for ax, z in zip(axs[:2], (s.t1, s.it2)):
+            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), shading="nearest", cmap=cmap, norm=norm,
+                                 rasterized=True)
+            _contours(ax, x, y, z, norm)
+        fig.colorbar(mesh, ax=list(axs[:2]), label=f"{s.output}{unit}", fraction=0.05, pad=0.02)
+        d = s.diff
+        m = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else 0.0
+        m = m if m > 0 else 1.0
+        dnorm = Normalize(-m, m)
+        dmesh = axs[2].pcolormesh(x, y, np.ma.masked_invalid(d), shading="nearest",
+                                  cmap=colormaps["RdBu_r"].with_extremes(bad="0.85"), norm=dnorm, rasterized=True)
+        _contours(axs[2], x, y, d, dnorm)
+        fig.colorbar(dmesh, ax=axs[2], label=f"IT2 − T1{unit}", fraction=0.05, pad=0.02)
+        for ax, title in zip(axs, titles):
+            ax.set_xlabel(axis_label(s.axes[0]))
+            ax.set_ylabel(axis_label(s.axes[1]))
+            ax.set_title(title, fontsize=11)
+    else:
+        (x,) = s.grid
+        axs[0].plot(x, s.t1, color="C0", linewidth=1.8, label="T1")
+        if s.it2_lo is not None:
+            axs[1].fill_between(x, s.it2_lo, s.it2_hi, color="C1", alpha=0.3, linewidth=0, label="[y_l, y_r]")
+        axs[1].plot(x, s.it2, color="C1", linewidth=1.8, label="IT2 (y_l + y_r) / 2")
+        axs[1].plot(x, s.t1, color="C0", linewidth=0.9, linestyle="--", label="T1")
+        lo, hi = _range(s.t1, s.it2, s.it2_lo, s.it2_hi)
+        pad = 0.05 * (hi - lo)
+        for ax in axs[:2]:
+            ax.set_ylim(lo - pad, hi + pad)
+            ax.set_ylabel(f"{s.output}{unit}")
+        axs[1].legend(fontsize=9, loc="best")
+        axs[2].axhline(0.0, color="0.5", linewidth=0.8)
+        axs[2].plot(x, s.diff, color="C3", linewidth=1.8, label="IT2 − T1")
+        axs[2].set_ylabel(f"IT2 − T1{unit}")
+        for ax, title in zip(axs, titles):
+            ax.set_xlabel(axis_label(s.axes[0]))
+            ax.set_xlim(s.axes[0].lo, s.axes[0].hi)
+            ax.set_title(title, fontsize=11)
+            ax.grid(True, color="0.88", linewidth=0.6)
+    fig.suptitle(_title(s), fontsize=12)
+    return fig
+
+
+def surface_figure(document: Document, name: str | None, output: str, *, inputs: Sequence[str] | None = None,
+                   fix: Mapping[str, float] | None = None, fou_scale: float = 1.0, resolution: int = RESOLUTION,
+                   reducer: str | None = None) -> Figure:
+    """The control surface of `output`: T1 | IT2 (shared colour scale) | IT2 - T1, side by side.
+
+    Two plotted inputs give colour maps on a `resolution` x `resolution` grid with contour lines; one gives
+    line plots (IT2 with its [y_l, y_r] band). Arguments as `compute_surface`.
+    """
+    s = compute_surface(document, name, output, inputs=inputs, fix=fix, fou_scale=fou_scale,
+                        resolution=resolution, reducer=reducer)
+    return surface_figure_from(s)
