@@ -70,8 +70,8 @@ def find_entity(document: Document, name: str | None, *, want: str | None = None
     pool = list(document.controllers) if want == "controller" else list(document.entities)
     if len(pool) == 1:
         return pool[0]
-    if want != "controller" and len(document.systems) == 1 and has is None:
-        return document.systems[0]
+    if want != "controller" and len(document.systems) == 1 and (has is None or has in _names(document.systems[0])):
+        return document.systems[0]  # like `fuzzyrules.compile`: a file's single system is its default
     if has is not None:
         defining = [e for e in pool if has in _names(e)]
         if len(defining) == 1:

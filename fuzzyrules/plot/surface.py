@@ -17,7 +17,7 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-import fuzzyrules.compile as fc
+from fuzzyrules.compile import compile as compile_evaluator
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.model.document import Document
@@ -172,8 +172,8 @@ def compute_surface(document: Document, name: str | None, output: str, *, inputs
     """
     entity = find_entity(document, name, has=output)
     axes, fixed = _check_options(entity, output, inputs, fix, resolution)
-    t1 = fc.compile(document, entity.name, "t1", fou_scale=fou_scale)
-    it2 = fc.compile(document, entity.name, "it2", fou_scale=fou_scale, reducer=reducer)
+    t1 = compile_evaluator(document, entity.name, "t1", fou_scale=fou_scale)
+    it2 = compile_evaluator(document, entity.name, "it2", fou_scale=fou_scale, reducer=reducer)
     grid = tuple(np.linspace(v.lo, v.hi, int(resolution)) for v in axes)
     mesh = np.meshgrid(*grid) if len(axes) == 2 else [grid[0]]
     shape = mesh[0].shape
