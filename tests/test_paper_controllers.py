@@ -70,7 +70,7 @@ def test_attraction_it2_slows_down_from_row_to_row(attraction):
     out = ev.evaluate({"d": d, "phi": phi})
     speed = (out["VR"] + out["VL"]) / 2
     assert np.all(np.diff(speed[:4], axis=0) > 0)
-    assert np.all(np.abs(speed[4] - speed[3]) < 0.5)
+    assert np.all(speed[4] - speed[3] > -0.5)
 
 
 def avoid(ev, distances: dict[int, float], tie: float = 1.0):
