@@ -21,7 +21,7 @@ Abort = typer.Abort
 
 import fuzzyrules
 from fuzzyrules.errors import FuzzyRulesError, error
-from fuzzyrules_cli import render
+from fuzzyrules_cli import plot, render
 from fuzzyrules_cli.files import write_atomic
 
 EXIT_OK = 0
@@ -35,6 +35,9 @@ app = typer.Typer(
     context_settings={"help_option_names": ["-h", "--help"]}, no_args_is_help=True, add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+
+plot.register(app)
 
 
 class Format(str, Enum):

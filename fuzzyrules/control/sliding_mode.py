@@ -42,6 +42,9 @@ class SlidingModeParams:
         k2: heading reaching rate (rad/s); phi2: boundary layer of s2 (rad).
         exact_w: divide w by max(1 + x_e dgamma/dy_e, w_floor) (PAPER-NOTES 3.2 item 4).
         w_floor: lower bound of that divisor (dimensionless).
+        wrap_s2: wrap s2 to (-pi, pi] (it is an angle: the robot turns the short way to the desired
+            heading alpha_r + gamma; the manifold s2 = 0 is unchanged). False = the paper's literal sum,
+            which lies in (-3 pi / 2, 3 pi / 2) and can turn the long way.
 
     Defaults: measured for a 50 ms controller period (k1 Tc / phi1 = k2 Tc / phi2 = 0.5); see
     `GAINS_20MS` for a 20 ms period.
@@ -54,6 +57,7 @@ class SlidingModeParams:
     phi2: float = 0.2
     exact_w: bool = False
     w_floor: float = 0.2
+    wrap_s2: bool = False
 
 
 GAINS_50MS = SlidingModeParams()
@@ -79,15 +83,16 @@ def tracking_error(pose: np.ndarray, ref: Reference) -> tuple[np.ndarray, np.nda
     return c * dx + s * dy, -s * dx + c * dy, wrap(ref.alpha - pose[:, 2])
 
 
-def sliding_surface(x_e, y_e, alpha_e, v_r, k0: float) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 20: s1 = x_e (mm), s2 = alpha_e + arctan(k0 v_r y_e) (rad); all (N,)."""
-    return np.asarray(x_e, float), alpha_e + np.arctan(k0 * v_r * y_e)
+def sliding_surface(x_e, y_e, alpha_e, v_r, k0: float, wrap_s2: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 20: s1 = x_e (mm), s2 = alpha_e + arctan(k0 v_r y_e) (rad, wrapped if `wrap_s2`); all (N,)."""
+    s2 = alpha_e + np.arctan(k0 * v_r * y_e)
+    return np.asarray(x_e, float), wrap(s2) if wrap_s2 else s2
 
 
 def control(pose: np.ndarray, ref: Reference, params: SlidingModeParams = GAINS_50MS) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 22: (v mm/s, w rad/s), each (N,), for poses (N, 3) tracking `ref` (fields (N,))."""
     x_e, y_e, alpha_e = tracking_error(pose, ref)
-    s1, s2 = sliding_surface(x_e, y_e, alpha_e, ref.v_r, params.k0)
+    s1, s2 = sliding_surface(x_e, y_e, alpha_e, ref.v_r, params.k0, params.wrap_s2)
     z = params.k0 * ref.v_r * y_e
     den = 1.0 + z * z
     dg_dv = params.k0 * y_e / den

@@ -70,8 +70,9 @@ def find_entity(document: Document, name: str | None, *, want: str | None = None
     pool = list(document.controllers) if want == "controller" else list(document.entities)
     if len(pool) == 1:
         return pool[0]
-    if want != "controller" and len(document.systems) == 1 and (has is None or has in _names(document.systems[0])):
-        return document.systems[0]  # like `fuzzyrules.compile`: a file's single system is its default
+    single = document.systems[0] if len(document.systems) == 1 else None
+    if want != "controller" and single is not None and (has is None or has in _names(single)):
+        return single  # like `fuzzyrules.compile`: a file's single system is its default
     if has is not None:
         defining = [e for e in pool if has in _names(e)]
         if len(defining) == 1:
@@ -100,20 +101,62 @@ def find_variable(controller: Controller, name: str) -> Variable:
     if variable is None:
         known = (*controller.input_names, *controller.output_names)
         raise CompileError([error(
-            f"controller '{controller.name}' has no variable '{name}' (inputs: {', '.join(controller.input_names)}; "
-            f"outputs: {', '.join(controller.output_names)})", None, did_you_mean(name, known))])
+            f"controller '{controller.name}' has no variable '{name}' (inputs: "
+            f"{', '.join(controller.input_names)}; outputs: {', '.join(controller.output_names)})", None,
+            did_you_mean(name, known))])
     return variable
 
 
 # ---------------------------------------------------------------- drawing
 
 
+def _landmarks(shape) -> list[float]:
+    """x values that show a shape: its breakpoints, a gaussian's mean +- 3 sigma, a sigmoid's knee."""
+    p = {k: v for k, v in shape.params().items() if k != "height"}
+    kind = shape.kind
+    if kind == "gaussian":
+        return [p["mean"] - 3 * p["sigma"], p["mean"], p["mean"] + 3 * p["sigma"]]
+    if kind == "gaussian2":
+        return [p["mean1"] - 3 * p["sigma1"], p["mean1"], p["mean2"], p["mean2"] + 3 * p["sigma2"]]
+    if kind == "bell":
+        return [p["center"] - 3 * p["width"], p["center"], p["center"] + 3 * p["width"]]
+    if kind == "sigmoid":
+        reach = 6.0 / abs(p["slope"]) if p["slope"] else 1.0
+        return [p["inflection"] - reach, p["inflection"], p["inflection"] + reach]
+    return list(p.values())
+
+
+def plot_range(variable: Variable, fallback: tuple[float, float] | None = None) -> tuple[float, float]:
+    """The x range to draw: the universe, or where it is unbounded (or of zero width) the terms' extent.
+
+    `fallback` (a range) stands in for a variable without terms (a system input with an unbounded universe).
+    """
+    lo, hi = variable.lo, variable.hi
+    if np.isfinite(lo) and np.isfinite(hi) and hi > lo:
+        return lo, hi
+    points = [x for t in variable.terms for x in _landmarks(t.shape) if np.isfinite(x)]
+    points += [x for x in (lo, hi) if np.isfinite(x)]
+    if not points or max(points) == min(points):
+        if fallback is not None and not points:
+            return fallback
+        centre = points[0] if points else 0.0
+        half = max(1.0, abs(centre) * 0.1)
+        a, b = centre - half, centre + half
+    else:
+        margin = 0.1 * (max(points) - min(points))
+        a, b = min(points) - margin, max(points) + margin
+    a = lo if np.isfinite(lo) and lo < b else a
+    b = hi if np.isfinite(hi) and hi > a else b
+    return float(a), float(b)
+
+
 def _grid(variable: Variable) -> np.ndarray:
     """The universe sampled densely, with every shape parameter inside it added (sharp corners, exact peaks)."""
-    lo, hi = variable.lo, variable.hi
+    lo, hi = plot_range(variable)
     extra = []
     for t in variable.terms:
-        for shape in (t.shape, *((t.fou.lower, t.fou.upper) if t.fou is not None and t.fou.kind == "explicit" else ())):
+        explicit = (t.fou.lower, t.fou.upper) if t.fou is not None and t.fou.kind == "explicit" else ()
+        for shape in (t.shape, *explicit):
             extra += [v for k, v in shape.params().items() if k != "height"]
     extra = [v for v in extra if lo <= v <= hi]
     return np.unique(np.concatenate([np.linspace(lo, hi, SAMPLES), np.asarray(extra, dtype=float)]))
@@ -128,8 +171,9 @@ def _peak_x(x: np.ndarray, mu: np.ndarray) -> float:
 def _label(ax, x: float, y: float, text: str, color, lo: float, hi: float) -> None:
     edge = 0.035 * (hi - lo)
     ha = "left" if x - lo < edge else "right" if hi - x < edge else "center"
-    ax.text(x, y, text, color=color, ha=ha, va="bottom", fontsize=10, fontweight="bold", gid=f"label:{text}",
-            clip_on=False)
+    shift = {"left": 3, "right": -3, "center": 0}[ha]  # points: keep edge labels off the spines
+    ax.annotate(text, (x, y), xytext=(shift, 0), textcoords="offset points", color=color, ha=ha, va="bottom",
+                fontsize=10, fontweight="bold", gid=f"label:{text}", annotation_clip=False)
 
 
 def draw_variable(ax, variable: Variable, fou_scale: float = 1.0) -> dict[str, int]:
@@ -139,7 +183,7 @@ def draw_variable(ax, variable: Variable, fou_scale: float = 1.0) -> dict[str, i
     Artists carry gids: `nominal:TERM`, `fou:TERM` (the shaded footprint or interval band), `lower:TERM`,
     `upper:TERM`, `stem:TERM`, `label:TERM`.
     """
-    lo, hi = variable.lo, variable.hi
+    lo, hi = plot_range(variable)
     x = _grid(variable)
     counts = {"fou": 0, "footprints": 0, "intervals": 0, "crisp": 0}
     for term, color in zip(variable.terms, colors(len(variable.terms))):

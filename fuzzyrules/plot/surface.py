@@ -21,9 +21,9 @@ from fuzzyrules.compile import compile as compile_evaluator
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.model.document import Document
-from fuzzyrules.model.system import System
+from fuzzyrules.model.system import Signal, System
 from fuzzyrules.model.variables import Variable
-from fuzzyrules.plot.membership import DPI, axis_label, find_entity
+from fuzzyrules.plot.membership import DPI, axis_label, find_entity, plot_range
 from fuzzyrules.suggest import did_you_mean
 
 SURFACE_SIZE = (15.0, 4.5)
@@ -70,13 +70,34 @@ def _inputs_of(entity: Controller | System) -> tuple[Variable, ...]:
     return tuple(entity.inputs)
 
 
+def input_ranges(document: Document, entity: Controller | System) -> dict[str, tuple[float, float]]:
+    """The drawn range of each input: its universe, or for an unbounded one the extent of its terms (for a
+    system input, of the terms of the controller inputs it feeds)."""
+    out = {}
+    for v in _inputs_of(entity):
+        fallback = None
+        if entity.kind == "system":
+            for instance in entity.instances():
+                definition = document.find(instance.controller.name)
+                for w in instance.wires:
+                    feeds = isinstance(w.source, Signal) and w.source.instance is None and w.source.port == v.name
+                    if feeds and definition is not None:
+                        port = definition.variable(w.port.name) if definition.kind == "controller" else None
+                        if port is not None:
+                            fallback = fallback or plot_range(port)
+        out[v.name] = plot_range(v, fallback or (-1.0, 1.0))
+    return out
+
+
 def _output_unit(document: Document, entity: Controller | System, output: str) -> str | None:
     if entity.kind == "controller":
         return entity.variable(output).unit
     source = next(o.source for o in entity.outputs if o.name.name == output)
     instance = next((i for i in entity.instances() if i.name.name == source.instance), None)
     definition = document.find(instance.controller.name) if instance is not None else None
-    variable = definition.variable(source.port) if definition is not None and definition.kind == "controller" else None
+    if definition is None or definition.kind != "controller":
+        return None
+    variable = definition.variable(source.port)
     return variable.unit if variable is not None else None
 
 
@@ -96,11 +117,13 @@ def _masked(call: Callable[[dict[str, np.ndarray]], tuple[np.ndarray, ...]], poi
             if m == 1:
                 return None
         half = m // 2
-        parts = (run({k: v[:half] for k, v in pts.items()}, half), run({k: v[half:] for k, v in pts.items()}, m - half))
+        parts = (run({k: v[:half] for k, v in pts.items()}, half),
+                 run({k: v[half:] for k, v in pts.items()}, m - half))
         if parts[0] is None and parts[1] is None:
             return None
         width = len(parts[0] if parts[0] is not None else parts[1])
-        parts = [p if p is not None else (np.full(size, np.nan),) * width for p, size in zip(parts, (half, m - half))]
+        parts = [p if p is not None else (np.full(size, np.nan),) * width
+                 for p, size in zip(parts, (half, m - half))]
         return tuple(np.concatenate([parts[0][i], parts[1][i]]) for i in range(width))
 
     out = run(points, n)
@@ -110,7 +133,8 @@ def _masked(call: Callable[[dict[str, np.ndarray]], tuple[np.ndarray, ...]], poi
 
 
 def _check_options(entity, output: str, inputs: Sequence[str] | None, fix: Mapping[str, float] | None,
-                   resolution: int) -> tuple[tuple[Variable, ...], dict[str, float]]:
+                   resolution: int, ranges: dict[str, tuple[float, float]],
+                   ) -> tuple[tuple[Variable, ...], dict[str, float]]:
     what = entity.kind
     if output not in entity.output_names:
         raise CompileError([error(f"{what} '{entity.name}' has no output '{output}' (outputs: "
@@ -130,26 +154,29 @@ def _check_options(entity, output: str, inputs: Sequence[str] | None, fix: Mappi
             raise CompileError([error(f"the plotted inputs must differ, got {', '.join(chosen)}")])
         for name in chosen:
             if name not in variables:
-                raise CompileError([error(f"{what} '{entity.name}' has no input '{name}' (inputs: {', '.join(names)})",
-                                          None, did_you_mean(name, names))])
+                raise CompileError([error(
+                    f"{what} '{entity.name}' has no input '{name}' (inputs: {', '.join(names)})", None,
+                    did_you_mean(name, names))])
     if not isinstance(resolution, (int, np.integer)) or resolution < 2:
         raise CompileError([error(f"the resolution must be an integer >= 2, got {resolution}")])
     fixed = {}
     for name, value in (fix or {}).items():
         if name not in variables:
-            raise CompileError([error(f"{what} '{entity.name}' has no input '{name}' to fix (inputs: {', '.join(names)})",
-                                      None, did_you_mean(name, names))])
+            raise CompileError([error(
+                f"{what} '{entity.name}' has no input '{name}' to fix (inputs: {', '.join(names)})", None,
+                did_you_mean(name, names))])
         if name in chosen:
             raise CompileError([error(f"input '{name}' is plotted along an axis: it cannot also be fixed")])
         v = variables[name]
         value = float(value)
         if not np.isfinite(value) or not v.lo <= value <= v.hi:
-            raise CompileError([error(f"fixed value {name}={value:g} lies outside its universe [{v.lo:g}, {v.hi:g}]")])
+            raise CompileError([error(
+                f"fixed value {name}={value:g} lies outside its universe [{v.lo:g}, {v.hi:g}]")])
         fixed[name] = value
     for name in names:
         if name not in chosen and name not in fixed:
             v = variables[name]
-            fixed[name] = 0.5 * (v.lo + v.hi)
+            fixed[name] = 0.5 * (ranges[name][0] + ranges[name][1])
     return tuple(variables[n] for n in chosen), fixed
 
 
@@ -171,10 +198,11 @@ def compute_surface(document: Document, name: str | None, output: str, *, inputs
         CompileError: unknown names, bad options; EvaluationError when no rule fires anywhere on the grid.
     """
     entity = find_entity(document, name, has=output)
-    axes, fixed = _check_options(entity, output, inputs, fix, resolution)
+    ranges = input_ranges(document, entity)
+    axes, fixed = _check_options(entity, output, inputs, fix, resolution, ranges)
     t1 = compile_evaluator(document, entity.name, "t1", fou_scale=fou_scale)
     it2 = compile_evaluator(document, entity.name, "it2", fou_scale=fou_scale, reducer=reducer)
-    grid = tuple(np.linspace(v.lo, v.hi, int(resolution)) for v in axes)
+    grid = tuple(np.linspace(*ranges[v.name], int(resolution)) for v in axes)
     mesh = np.meshgrid(*grid) if len(axes) == 2 else [grid[0]]
     shape = mesh[0].shape
     n = int(np.prod(shape))
@@ -193,7 +221,7 @@ def compute_surface(document: Document, name: str | None, output: str, *, inputs
         (y2,) = _masked(lambda p: (it2.evaluate(p)[output],), points, n)
     notes = []
     if np.isnan(y1).any() or np.isnan(y2).any():
-        notes.append("blank: no rule fires")
+        notes.append("grey: no rule fires")
     has_interval = _has_interval(it2)
     if not has_interval:
         notes.append("no footprint: IT2 = T1" if fou_scale > 0 else "fou_scale 0: IT2 = T1")
@@ -221,6 +249,11 @@ def _range(*arrays: np.ndarray | None) -> tuple[float, float]:
         pad = max(1.0, abs(lo)) * 0.05
         return lo - pad, hi + pad
     return lo, hi
+
+
+def _shading(z: np.ndarray) -> str:
+    """Gouraud (smooth) colour maps, or cells where some points are blank (Gouraud cannot mask)."""
+    return "gouraud" if np.isfinite(z).all() else "nearest"
 
 
 def _contours(ax, x, y, z, norm: Normalize) -> None:
@@ -258,7 +291,7 @@ def surface_figure_from(s: Surface) -> Figure:
         norm = Normalize(vmin, vmax)
         cmap = colormaps["viridis"].with_extremes(bad="0.85")
         for ax, z in zip(axs[:2], (s.t1, s.it2)):
-            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), shading="nearest", cmap=cmap, norm=norm,
+            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), shading=_shading(z), cmap=cmap, norm=norm,
                                  rasterized=True)
             _contours(ax, x, y, z, norm)
         fig.colorbar(mesh, ax=list(axs[:2]), label=f"{s.output}{unit}", fraction=0.05, pad=0.02)
@@ -266,9 +299,8 @@ def surface_figure_from(s: Surface) -> Figure:
         m = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else 0.0
         m = m if m > 0 else 1.0
         dnorm = Normalize(-m, m)
-        dmesh = axs[2].pcolormesh(x, y, np.ma.masked_invalid(d), shading="nearest",
+        dmesh = axs[2].pcolormesh(x, y, np.ma.masked_invalid(d), shading=_shading(d),
                                   cmap=colormaps["RdBu_r"].with_extremes(bad="0.85"), norm=dnorm, rasterized=True)
-        _contours(axs[2], x, y, d, dnorm)
         fig.colorbar(dmesh, ax=axs[2], label=f"IT2 − T1{unit}", fraction=0.05, pad=0.02)
         for ax, title in zip(axs, titles):
             ax.set_xlabel(axis_label(s.axes[0]))
@@ -292,7 +324,7 @@ def surface_figure_from(s: Surface) -> Figure:
         axs[2].set_ylabel(f"IT2 − T1{unit}")
         for ax, title in zip(axs, titles):
             ax.set_xlabel(axis_label(s.axes[0]))
-            ax.set_xlim(s.axes[0].lo, s.axes[0].hi)
+            ax.set_xlim(x[0], x[-1])
             ax.set_title(title, fontsize=11)
             ax.grid(True, color="0.88", linewidth=0.6)
     fig.suptitle(_title(s), fontsize=12)

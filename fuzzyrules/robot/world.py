@@ -6,15 +6,16 @@ polygons are solid, and are stored counter-clockwise so that a winding number te
 ``Worlds`` stacks several worlds, padded to common sizes with masked (never hit) entries, and maps robot
 ``i`` to world ``index[i]``; every query is then batch-first over robots with no loop over robots.
 
-Cost: a query pairs each of the N x R rays (or points) with each of the K = Kc + Ks padded obstacles of its
-world and holds about ten float64 temporaries of that many pairs. Robots are processed in chunks of at
-most ``max_elements`` pairs (2**21 by default, 16 MB per temporary, about 200 MB peak), so memory stays
-bounded for any N; N = 1000, R = 24, K = 100 (2.4e6 pairs) takes two chunks. A chunk's result does not
-depend on the other robots in it.
+Cost: a query pairs each of the N x R rays (or points) with each of the K = Kc + Ks padded obstacles of
+its world, about 30 elementwise float64 operations per pair (N = 1000 robots, R = 24 rays, K = 114: 2.7e6
+pairs, about 0.1 s on one core). Robots are processed in chunks of at most ``max_elements`` pairs (2**17
+by default: about 8 MB peak, and cache-friendlier than one big chunk), so memory stays bounded for any N.
+A robot's result does not depend on the other robots in its chunk.
 """
 
 from __future__ import annotations
 
+from collections import namedtuple
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -23,8 +24,7 @@ from numpy.typing import ArrayLike
 
 __all__ = ["MAX_ELEMENTS", "World", "Worlds", "clearance", "ray_cast"]
 
-MAX_ELEMENTS = 2**21  # ray/point x obstacle pairs per chunk of robots
-_NO_ARENA = np.array([-np.inf, -np.inf, np.inf, np.inf])
+MAX_ELEMENTS = 2**17  # ray/point x obstacle pairs per chunk of robots
 
 
 def _frozen(a: ArrayLike, dtype: type = float) -> np.ndarray:
@@ -99,8 +99,7 @@ class World:
         if not np.all(disc[:, 2] > 0):
             raise ValueError(f"expected circle radii > 0, but got {disc[:, 2].tolist()}")
         shapes = [_rectangle(*r) for r in rectangles] + [_ccw(p) for p in polygons]
-        walls = np.zeros((0, 4))
-        box = _NO_ARENA
+        walls, box = np.zeros((0, 4)), np.array([-np.inf, -np.inf, np.inf, np.inf])  # no arena
         if arena is not None:
             x0, y0, w, h = (float(a) for a in arena)
             if not (w > 0 and h > 0):
@@ -109,7 +108,7 @@ class World:
             walls = _edges(np.array([[x0, y0], [x0 + w, y0], [x0 + w, y0 + h], [x0, y0 + h]]))
         edges = [_edges(v) for v in shapes]
         n_solid = sum(len(e) for e in edges)
-        segments = np.concatenate([*edges, walls]) if edges else walls
+        segments = np.concatenate([*edges, walls])
         return cls(
             circles=_frozen(disc),
             segments=_frozen(segments.reshape(-1, 4)),
@@ -182,37 +181,53 @@ class Worlds:
         return len(self.index)
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+# Per-robot obstacle components, each (n, 1, K) to broadcast against (n, P, 1) points: discs (cx, cy, r) and
+# their mask, segments a + s e (ax, ay, ex, ey) with their mask and solid flags, and the arena box (n, 1, 4).
+_Obstacles = namedtuple("_Obstacles", "cx cy r circle ax ay ex ey segment solid box")
+
+
+def _obstacles(worlds: Worlds, idx: np.ndarray) -> _Obstacles:
+    c, s = worlds.circles[idx][:, None], worlds.segments[idx][:, None]
+    return _Obstacles(
+        c[..., 0], c[..., 1], c[..., 2], worlds.circle_mask[idx][:, None],
+        s[..., 0], s[..., 1], s[..., 2] - s[..., 0], s[..., 3] - s[..., 1], worlds.segment_mask[idx][:, None],
+        worlds.solid_edge[idx][:, None], worlds.arena[idx][:, None],
+    )
 
 
 def _chunked(fn: Callable[..., np.ndarray], worlds: Worlds, arrays: list[np.ndarray], max_elements: int):
-    """Apply ``fn(idx, *arrays)`` to chunks of robots holding at most ``max_elements`` pairs."""
+    """Apply ``fn(obstacles, *arrays)`` to chunks of robots holding at most ``max_elements`` pairs."""
     n, width = len(worlds.index), arrays[0].shape[1] * (worlds.circles.shape[1] + worlds.segments.shape[1])
     step = max(1, max_elements // max(1, width))
-    parts = [fn(worlds.index[s : s + step], *(a[s : s + step] for a in arrays)) for s in range(0, n, step)]
-    return np.concatenate(parts) if parts else fn(worlds.index, *arrays)
+    parts = [fn(_obstacles(worlds, worlds.index[s : s + step]), *(a[s : s + step] for a in arrays))
+             for s in range(0, max(n, 1), step)]  # n = 0: one empty chunk
+    return np.concatenate(parts)
 
 
-def _signed_distance(worlds: Worlds, idx: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Signed distance (n, P) [mm] of points p (n, P, 2) to the obstacles of worlds ``idx`` (n,)."""
-    c, cm = worlds.circles[idx][:, None], worlds.circle_mask[idx][:, None]  # (n, 1, Kc, .)
-    d_circle = np.hypot(p[..., None, 0] - c[..., 0], p[..., None, 1] - c[..., 1]) - c[..., 2]
-    d_circle = np.where(cm, d_circle, np.inf).min(axis=-1)
-    sg = worlds.segments[idx][:, None]  # (n, 1, Ks, 4)
-    a, e = sg[..., :2], sg[..., 2:] - sg[..., :2]
-    ap = p[..., None, :] - a  # (n, P, Ks, 2)
-    ee = np.sum(e * e, axis=-1)
-    s = np.clip(np.sum(ap * e, axis=-1) / np.where(ee > 0, ee, 1.0), 0.0, 1.0)
-    d_seg = np.hypot(ap[..., 0] - s * e[..., 0], ap[..., 1] - s * e[..., 1])
-    d_seg = np.where(worlds.segment_mask[idx][:, None], d_seg, np.inf).min(axis=-1)
-    # winding number of the CCW solid edges: +1 per upward crossing left of p, -1 per downward one right of p
-    y, y1, y2, left = p[..., None, 1], a[..., 1], a[..., 1] + e[..., 1], _cross(e, ap)
-    crossing = ((y1 <= y) & (y2 > y) & (left > 0)).astype(int) - ((y2 <= y) & (y1 > y) & (left < 0))
-    inside = np.sum(np.where(worlds.solid_edge[idx][:, None], crossing, 0), axis=-1) != 0
-    box = worlds.arena[idx][:, None]  # (n, 1, 4)
-    outside = (p[..., 0] <= box[..., 0]) | (p[..., 1] <= box[..., 1]) | (p[..., 0] >= box[..., 2])
-    inside |= outside | (p[..., 1] >= box[..., 3])
+def _inside_solid(ob: _Obstacles, px: np.ndarray, py: np.ndarray, left: np.ndarray) -> np.ndarray:
+    """(n, P) True when p is inside a rectangle/polygon or outside the arena.
+
+    Inside a solid means a nonzero winding number of its CCW edges: +1 per edge crossing p's horizontal
+    upwards with p on its left (``left = e x (p - a) > 0``), -1 per edge crossing downwards with p on its
+    right. ``px``, ``py``: (n, P, 1); ``left``: (n, P, Ks).
+    """
+    y2 = ob.ay + ob.ey
+    up = ob.solid & (ob.ay <= py) & (y2 > py) & (left > 0)
+    down = ob.solid & (y2 <= py) & (ob.ay > py) & (left < 0)
+    inside = np.count_nonzero(up, axis=-1) != np.count_nonzero(down, axis=-1)
+    x, y, box = px[..., 0], py[..., 0], ob.box
+    return inside | (x <= box[..., 0]) | (y <= box[..., 1]) | (x >= box[..., 2]) | (y >= box[..., 3])
+
+
+def _signed_distance(ob: _Obstacles, p: np.ndarray) -> np.ndarray:
+    """Signed distance (n, P) [mm] of points p (n, P, 2) to the obstacles ``ob``."""
+    px, py = p[..., 0, None], p[..., 1, None]  # (n, P, 1)
+    d_circle = np.where(ob.circle, np.hypot(px - ob.cx, py - ob.cy) - ob.r, np.inf).min(axis=-1)
+    apx, apy = px - ob.ax, py - ob.ay  # p - a, (n, P, Ks)
+    ee = ob.ex * ob.ex + ob.ey * ob.ey
+    s = np.clip((apx * ob.ex + apy * ob.ey) / np.where(ee > 0, ee, 1.0), 0.0, 1.0)  # nearest point a + s e
+    d_seg = np.where(ob.segment, np.hypot(apx - s * ob.ex, apy - s * ob.ey), np.inf).min(axis=-1)
+    inside = _inside_solid(ob, px, py, ob.ex * apy - ob.ey * apx)
     return np.minimum(d_circle, np.where(inside, -d_seg, d_seg))
 
 
@@ -234,32 +249,31 @@ def clearance(worlds: Worlds, points: ArrayLike, *, max_elements: int = MAX_ELEM
     """
     p = np.asarray(points, dtype=float)
     q = p[:, None] if p.ndim == 2 else p
-    out = _chunked(lambda i, x: _signed_distance(worlds, i, x), worlds, [q], max_elements)
+    out = _chunked(_signed_distance, worlds, [q], max_elements)
     return out[:, 0] if p.ndim == 2 else out
 
 
-def _cast(worlds: Worlds, idx: np.ndarray, o: np.ndarray, d: np.ndarray, max_range: float) -> np.ndarray:
-    """First-hit distances (n, R) of rays o + t d, (n, R, 2) each, in worlds ``idx`` (n,)."""
-    c, cm = worlds.circles[idx][:, None], worlds.circle_mask[idx][:, None]  # (n, 1, Kc, .)
-    oc = o[..., None, :] - c[..., :2]  # (n, R, Kc, 2)
-    b = np.sum(oc * d[..., None, :], axis=-1)  # t^2 + 2 b t + cc = 0
-    cc = np.sum(oc * oc, axis=-1) - c[..., 2] ** 2
+def _cast(ob: _Obstacles, o: np.ndarray, d: np.ndarray, max_range: float) -> np.ndarray:
+    """First-hit distances (n, R) of rays o + t d, (n, R, 2) each, against the obstacles ``ob``."""
+    ox, oy, dx, dy = o[..., 0, None], o[..., 1, None], d[..., 0, None], d[..., 1, None]  # (n, R, 1)
+    ocx, ocy = ox - ob.cx, oy - ob.cy  # |oc + t d|^2 = r^2  <=>  t^2 + 2 b t + cc = 0
+    b = ocx * dx + ocy * dy
+    cc = ocx * ocx + ocy * ocy - ob.r * ob.r
     disc = b * b - cc
-    hit = cm & (b < 0) & (disc >= 0) & (cc > 0)
-    with np.errstate(divide="ignore", invalid="ignore"):  # near root cc / (sqrt(disc) - b): no cancellation
-        t_circle = np.where(hit, cc / (np.sqrt(np.maximum(disc, 0.0)) - b), np.inf)
-    t_circle = np.where(cm & (cc <= 0), 0.0, t_circle).min(axis=-1)
-    sg = worlds.segments[idx][:, None]  # (n, 1, Ks, 4)
-    a, e = sg[..., :2], sg[..., 2:] - sg[..., :2]
-    ao, dd = a - o[..., None, :], d[..., None, :]  # o + t d = a + s e
-    den = _cross(dd, e)
-    sign = np.sign(den)
-    tn, sn = _cross(ao, e) * sign, _cross(ao, dd) * sign  # t = tn / |den|, s = sn / |den|
-    hit = worlds.segment_mask[idx][:, None] & (den != 0) & (tn >= 0) & (sn >= 0) & (sn <= np.abs(den))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_seg = np.where(hit, tn / np.abs(den), np.inf).min(axis=-1)
+    hit = ob.circle & (b < 0) & (disc >= 0) & (cc > 0)
+    # near root as cc / (sqrt(disc) - b): no cancellation; masked entries may divide by ~0
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        t_circle = np.where(hit, cc / (np.sqrt(np.maximum(disc, 0.0)) - b), np.inf).min(axis=-1)
+    in_circle = np.any(ob.circle & (cc <= 0), axis=-1)
+    aox, aoy = ob.ax - ox, ob.ay - oy  # o + t d = a + s e:  t = (a - o) x e / den,  s = (a - o) x d / den
+    den = dx * ob.ey - dy * ob.ex
+    tn = aox * ob.ey - aoy * ob.ex  # also e x (o - a): > 0 when o is left of the edge
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # parallel (den = 0): masked below
+        t, s = tn / den, (aox * dy - aoy * dx) / den  # divide, not multiply: tn * den can underflow to 0
+    hit = ob.segment & (den != 0) & (t >= 0) & (s >= 0) & (s <= 1)
+    t_seg = np.where(hit, t, np.inf).min(axis=-1)
     t = np.minimum(np.minimum(t_circle, t_seg), max_range)
-    return np.where(_signed_distance(worlds, idx, o) < 0, 0.0, t)
+    return np.where(in_circle | _inside_solid(ob, ox, oy, tn), 0.0, t)
 
 
 def ray_cast(
@@ -283,4 +297,4 @@ def ray_cast(
         (N, R) distances in [0, max_range] [mm].
     """
     o, d = np.asarray(origins, dtype=float), np.asarray(directions, dtype=float)
-    return _chunked(lambda i, x, u: _cast(worlds, i, x, u, max_range), worlds, [o, d], max_elements)
+    return _chunked(lambda ob, x, u: _cast(ob, x, u, max_range), worlds, [o, d], max_elements)

@@ -43,7 +43,7 @@ def _seeds(seed: ArrayLike) -> np.ndarray:
     s = np.asarray(seed)
     if s.dtype != np.uint64:
         if not np.issubdtype(s.dtype, np.integer) or np.any(s < 0):
-            raise ValueError(f"expected non-negative integer seeds, but got {s.dtype} {s.ravel()[:4].tolist()}")
+            raise ValueError(f"expected non-negative integer seeds, but got {s.dtype} {s.ravel()[:4]}")
         s = s.astype(np.uint64)
     return s.reshape(-1)
 

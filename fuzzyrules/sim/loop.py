@@ -1,0 +1,234 @@
+"""The closed loop of the paper's Fig. 2, for a batch of robots stepped in lockstep.
+
+Every controller period: read the IR ring, measure the target, evaluate the attraction controller and
+the avoidance hierarchy (T1 or IT2, batched over all robots), select the action with hysteresis
+(PAPER-NOTES 3.3), compute the sliding-mode or final-approach command where it applies, saturate
+the wheels, then integrate the exact arcs of eq. 1 over the period in steps of dt, checking for
+collisions at every step. One robot is a batch of one; a robot's noise depends only on its seed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+import fuzzyrules
+from fuzzyrules.control import approach, sliding_mode
+from fuzzyrules.errors import CompileError, error
+from fuzzyrules.robot.kinematics import saturate_wheels, step_exact, unicycle_to_wheels, wrap
+from fuzzyrules.robot.sensors import SensorModel, read
+from fuzzyrules.robot.world import Worlds, clearance
+from fuzzyrules.sim import noise
+from fuzzyrules.sim.metrics import compute_metrics
+from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, DONE, TIMEOUT, TRACK, SimResult
+from fuzzyrules.sim.scenario import Scenario, target_spec
+from fuzzyrules.sim.target import Targets, final_point, path_points
+
+# noise streams: one per source, so that adding a source never changes another's draws
+SENSOR_NOISE, TARGET_NOISE, WHEEL_SLIP, SENSOR_OFFSET = 1, 2, 3, 4
+FRONT_AND_SIDES = slice(0, 6)  # sensors 0..5 trigger obstacle mode; the back pair only acts in the hierarchy
+
+
+@dataclass(frozen=True)
+class Options:
+    """What a comparison sweeps, on top of the scenario: the controller type and the uncertainties."""
+
+    kind: str = "t1"
+    fou_scale: float = 1.0
+    reducer: str | None = None
+    sensor_noise: float | None = None  # raw counts; None: the scenario's
+    target_noise: float | None = None  # mm; None: the scenario's
+    wheel_slip: float | None = None  # fraction; None: the scenario's
+
+
+def _shared(scenarios: Sequence[Scenario]) -> Scenario:
+    """Scenarios of one batch must share timing, gains and robot body (they step in lockstep)."""
+    first = scenarios[0]
+    for s in scenarios[1:]:
+        for part in ("control", "sliding_mode", "approach", "disturbances", "sensors"):
+            if getattr(s, part) != getattr(first, part):
+                raise CompileError([error(f"scenarios '{first.name}' and '{s.name}' differ in [{part}]: "
+                                          "one batch steps in lockstep and shares it")])
+        if (s.robot.wheel_base, s.robot.radius, s.robot.wheel_max) != (
+                first.robot.wheel_base, first.robot.radius, first.robot.wheel_max):
+            raise CompileError([error(f"scenarios '{first.name}' and '{s.name}' have different robots")])
+    return first
+
+
+def _evaluators(scenarios: Sequence[Scenario], options: Options):
+    """Compiled controllers, one per distinct rules file, and the robots using each."""
+    groups: dict[tuple, list[int]] = {}
+    for i, s in enumerate(scenarios):
+        key = (s.rules_path("attraction"), s.rules.attraction_controller, s.rules_path("avoidance"),
+               s.rules.avoidance_system)
+        groups.setdefault(key, []).append(i)
+    out = []
+    for (att_path, att_name, avo_path, avo_name), robots in groups.items():
+        compile_options = dict(kind=options.kind, fou_scale=options.fou_scale, reducer=options.reducer)
+        attraction = fuzzyrules.compile(fuzzyrules.load(att_path), att_name, **compile_options)
+        avoidance = fuzzyrules.compile(fuzzyrules.load(avo_path), avo_name, **compile_options)
+        out.append((attraction, avoidance, np.array(robots)))
+    return out
+
+
+def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Options = Options(),
+             progress: Callable[[float, float], None] | None = None) -> SimResult:
+    """Simulate robot i in `scenarios[i]` with noise seed `seeds[i]`, all in lockstep.
+
+    Args:
+        scenarios: N scenarios sharing [control], [sliding_mode], [approach], [sensors], [disturbances].
+        seeds: N seeds (same seed, same noise: bit-identical results, whatever the rest of the batch).
+        options: controller type, fou_scale and uncertainty overrides.
+        progress: called with (t, t_max) after every controller period.
+
+    Returns:
+        The logged signals and the metrics of every robot.
+    """
+    scenarios = list(scenarios)
+    n = len(scenarios)
+    seeds = np.asarray(seeds, dtype=np.uint64).reshape(n)
+    setup = _shared(scenarios)
+    c, body = setup.control, setup.robot
+    sigma = setup.sensors.noise if options.sensor_noise is None else options.sensor_noise
+    target_sigma = np.array([s.target.measurement_noise if options.target_noise is None else options.target_noise
+                             for s in scenarios])
+    slip = setup.disturbances.wheel_slip if options.wheel_slip is None else options.wheel_slip
+    offsets = np.asarray(setup.sensors.offsets) + setup.sensors.offset_spread * (
+        2 * noise.uniform(seeds, SENSOR_OFFSET, 0, 8) - 1)
+    model = SensorModel(sigma=sigma, offset=offsets, aperture=np.radians(setup.sensors.aperture_deg),
+                        n_rays=setup.sensors.rays, range_max=setup.sensors.range, radius=body.radius)
+    smc = sliding_mode.SlidingModeParams(**{k: v for k, v in setup.sliding_mode.model_dump().items()
+                                            if v is not None})
+    goto = approach.ApproachParams(**setup.approach.model_dump())
+    worlds = Worlds.stack([s.build_world() for s in scenarios], np.arange(n))
+    specs = [target_spec(s.target) for s in scenarios]
+    targets = Targets.from_specs(specs)
+    finals = np.array([final_point(spec) for spec in specs])
+    controllers = _evaluators(scenarios, options)
+
+    pose = np.array([[*s.robot.start, s.robot.heading] for s in scenarios], dtype=float)
+    mode = np.full(n, ATTRACT)
+    tie = np.ones(n)
+    substeps = int(round(c.period / c.dt))
+    ticks = int(np.ceil(c.t_max / c.period))
+    log = _Log(ticks + 1, n)
+    path = np.zeros((n, 2))  # reactive, deliberative [mm]
+    min_clearance = np.full(n, np.inf)
+    finished_at = np.full(n, np.nan)
+
+    for k in range(ticks + 1):
+        t = k * c.period
+        ref = targets.at(np.full(n, t))
+        readings = read(worlds, pose, model, noise.normal(seeds, SENSOR_NOISE, k, 8) if sigma > 0 else None)
+        estimate = readings.estimate
+        seen = noise.normal(seeds, TARGET_NOISE, k, 2) * target_sigma[:, None]
+        dx, dy = ref.x + seen[:, 0] - pose[:, 0], ref.y + seen[:, 1] - pose[:, 1]
+        distance = np.hypot(dx, dy)
+        bearing = wrap(np.arctan2(dy, dx) - pose[:, 2])
+        side = np.where(bearing >= 0, 1.0, -1.0)
+        tie = np.where(mode == AVOID, tie, side)  # latched at the start of an obstacle episode
+
+        fuzzy_wheels = np.zeros((n, 4))  # VR_a, VL_a, VR_o, VL_o
+        danger = np.zeros(n)
+        for attraction, avoidance, robots in controllers:
+            att = attraction.evaluate({"d": distance[robots], "phi": np.clip(bearing[robots], -np.pi / 2, np.pi / 2)})
+            inputs = {f"d{j}": estimate[robots, j] for j in range(8)}
+            signals = avoidance.evaluate_signals({**inputs, "tie": tie[robots]})
+            fuzzy_wheels[robots] = np.column_stack([att["VR"], att["VL"], signals["w.VR"], signals["w.VL"]])
+            danger[robots] = np.max([signals[f"s{j}.I"] for j in range(6)], axis=0)
+
+        running = (mode != DONE) & (mode != COLLIDED) & (mode != TIMEOUT)
+        near = np.hypot(pose[:, 0] - finals[:, 0], pose[:, 1] - finals[:, 1])
+        mode = _select(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance, ref.stopped,
+                       near, c)
+        finished_at = np.where((mode == DONE) & np.isnan(finished_at), t, finished_at)
+
+        v_r, v_l = _command(mode, pose, ref, finals, fuzzy_wheels, smc, goto, body.wheel_base)
+        v_r, v_l = saturate_wheels(v_r, v_l, body.wheel_max)
+        if slip > 0:
+            factor = 1 + slip * noise.normal(seeds, WHEEL_SLIP, k, 2)
+            v_r, v_l = v_r * factor[:, 0], v_l * factor[:, 1]
+        moving = (mode != DONE) & (mode != COLLIDED) & (mode != TIMEOUT)
+        v_r, v_l = np.where(moving, v_r, 0.0), np.where(moving, v_l, 0.0)
+        log.record(k, t, pose, (v_r, v_l), mode, ref, estimate, running)
+        if k == ticks or not moving.any():
+            break
+        phase = np.isin(mode, (TRACK, APPROACH)).astype(int)
+        speed = np.abs(v_r + v_l) / 2
+        for _ in range(substeps):
+            pose = np.where(moving[:, None], step_exact(pose, v_r, v_l, c.dt, body.wheel_base), pose)
+            np.add.at(path, (np.arange(n), phase), np.where(moving, speed * c.dt, 0.0))
+            gap = clearance(worlds, pose[:, :2]) - body.radius
+            min_clearance = np.minimum(min_clearance, np.where(moving, gap, np.inf))
+            hit = moving & (gap < 0)
+            mode = np.where(hit, COLLIDED, mode)
+            finished_at = np.where(hit & np.isnan(finished_at), t, finished_at)
+            moving &= ~hit
+        if progress is not None:
+            progress(min(t + c.period, c.t_max), c.t_max)
+    mode = np.where(np.isin(mode, (DONE, COLLIDED)), mode, TIMEOUT)
+    log.mode[log.last] = mode
+    result = log.result(scenarios, seeds, options.kind, [path_points(spec, 400) for spec in specs])
+    metrics = compute_metrics(result, path, min_clearance, finished_at, targets.duration + np.array(
+        [s.target.delay for s in scenarios]), c.epsilon)
+    return SimResult(**{**result.__dict__, "metrics": metrics})
+
+
+def _select(mode, running, nearest, danger, distance, stopped, near_final, c) -> np.ndarray:
+    """Action selection with hysteresis (PAPER-NOTES 3.3) for the running robots."""
+    obstacle_on = (nearest < c.d_on) | (danger > c.io_on)
+    obstacle_off = nearest > c.d_off
+    deliberative = np.isin(mode, (TRACK, APPROACH))
+    new = mode.copy()
+    # reactive: avoid obstacles first; capture the target when close and no obstacle is in the way
+    new = np.where((mode == ATTRACT) & obstacle_on, AVOID, new)
+    new = np.where((mode == AVOID) & obstacle_off, ATTRACT, new)
+    capture = (new == ATTRACT) & (distance < c.d_track) & ~obstacle_on
+    new = np.where(capture, TRACK, new)
+    # deliberative: stay (the target's path is safe) unless the target gets away
+    new = np.where(deliberative & (distance > c.release), ATTRACT, new)
+    new = np.where((new == TRACK) & stopped, APPROACH, new)
+    new = np.where(stopped & (near_final < c.epsilon), DONE, new)
+    return np.where(running, new, mode)
+
+
+def _command(mode, pose, ref, finals, fuzzy_wheels, smc, goto, wheel_base):
+    """Wheel speeds of each robot's mode: fuzzy attraction or avoidance, sliding mode, final approach."""
+    v, w = sliding_mode.control(pose, ref, smc)
+    smc_r, smc_l = unicycle_to_wheels(v, w, wheel_base)
+    v, w = approach.control(pose, finals, goto)
+    app_r, app_l = unicycle_to_wheels(v, w, wheel_base)
+    v_r = np.select([mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH],
+                    [fuzzy_wheels[:, 0], fuzzy_wheels[:, 2], smc_r, app_r], 0.0)
+    v_l = np.select([mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH],
+                    [fuzzy_wheels[:, 1], fuzzy_wheels[:, 3], smc_l, app_l], 0.0)
+    return v_r, v_l
+
+
+class _Log:
+    """Preallocated per-tick arrays."""
+
+    def __init__(self, ticks: int, n: int) -> None:
+        self.t = np.zeros(ticks)
+        self.pose = np.zeros((ticks, n, 3))
+        self.wheels = np.zeros((ticks, n, 2))
+        self.mode = np.zeros((ticks, n), dtype=np.int8)
+        self.target = np.zeros((ticks, n, 3))
+        self.sensors = np.zeros((ticks, n, 8))
+        self.active = np.zeros((ticks, n), dtype=bool)
+        self.last = 0
+
+    def record(self, k, t, pose, wheels, mode, ref, estimate, running) -> None:
+        self.t[k], self.pose[k], self.mode[k], self.sensors[k], self.active[k] = t, pose, mode, estimate, running
+        self.wheels[k] = np.column_stack(wheels)
+        self.target[k] = np.column_stack([ref.x, ref.y, ref.alpha])
+        self.last = k
+
+    def result(self, scenarios, seeds, kind, target_paths) -> SimResult:
+        end = self.last + 1
+        return SimResult(t=self.t[:end], pose=self.pose[:end], wheels=self.wheels[:end], mode=self.mode[:end],
+                         target=self.target[:end], sensors=self.sensors[:end], active=self.active[:end],
+                         metrics=[], names=tuple(s.name for s in scenarios), seeds=seeds, kind=kind,
+                         target_paths=tuple(target_paths))

@@ -1,0 +1,320 @@
+"""Scenarios: TOML files validated by pydantic, with errors naming the file, the key path and the bad value.
+
+Every key and its unit is documented in README ("Scenario files"). Relative paths (the `.rules` files)
+are relative to the scenario file.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from pathlib import Path
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error
+from fuzzyrules.robot.world import World as RobotWorld
+from fuzzyrules.robot.world import Worlds, clearance
+
+Point = tuple[float, float]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class ScenarioError(FuzzyRulesError):
+    """A scenario file is missing, not TOML, or not a valid scenario."""
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+SHIPPED_RULES = Path(__file__).resolve().parents[2] / "rules"
+"""The repository's `rules/` folder: the default controllers of a scenario that names none."""
+
+
+class Rules(_Section):
+    """The `.rules` files (default: the shipped ones) and the names of the controller and system in them."""
+
+    attraction: str | None = None
+    avoidance: str | None = None
+    attraction_controller: str = "attraction"
+    avoidance_system: str = "avoidance"
+
+
+class Robot(_Section):
+    """Start pose and the Khepera II body (PAPER-NOTES 1)."""
+
+    start: tuple[Finite, Finite] = (0.0, 0.0)
+    heading: Finite = math.pi / 4  # rad
+    wheel_base: Positive = 53.0  # mm
+    radius: Positive = 35.0  # mm
+    wheel_max: Positive = 100.0  # mm/s
+
+
+class Sensors(_Section):
+    """IR response, noise and cone (PAPER-NOTES 1.2 and 5)."""
+
+    noise: NonNegative = 10.0  # raw counts, standard deviation
+    offsets: tuple[Finite, ...] = (0.0,) * 8  # raw counts, per sensor
+    offset_spread: NonNegative = 0.0  # raw counts: each seed adds uniform(-spread, spread) per sensor
+    aperture_deg: NonNegative = 15.0
+    rays: Annotated[int, Field(ge=1, le=15)] = 3
+    range: Positive = 100.0  # mm
+
+    @field_validator("offsets")
+    @classmethod
+    def _eight(cls, v):
+        if len(v) != 8:
+            raise ValueError(f"expected 8 offsets (one per IR sensor), got {len(v)}")
+        return v
+
+
+class _Path(_Section):
+    delay: NonNegative = 0.0  # s: the target waits at its first point
+    measurement_noise: NonNegative = 0.0  # mm: standard deviation of the measured target position
+
+
+class Circle(_Path):
+    """An arc at constant speed, then a stop at its final point."""
+
+    kind: Literal["circle"]
+    center: tuple[Finite, Finite]
+    radius: Positive
+    start_angle: Finite = -math.pi / 2
+    speed: Positive = 20.0
+    sweep: Positive = math.pi
+    direction: Literal["ccw", "cw"] = "ccw"
+
+
+class Sinusoid(_Path):
+    """x = x0 + vx t, y = y0 + amplitude sin(2 pi (x - x0) / wavelength), until x_end."""
+
+    kind: Literal["sinusoid"]
+    x0: Finite
+    y0: Finite
+    amplitude: Finite
+    wavelength: Positive
+    vx: Positive
+    x_end: Finite
+
+    @model_validator(mode="after")
+    def _forward(self):
+        if self.x_end <= self.x0:
+            raise ValueError(f"x_end must be greater than x0, got x0={self.x0:g} x_end={self.x_end:g}")
+        return self
+
+
+class Line(_Path):
+    """A straight segment at constant speed."""
+
+    kind: Literal["line"]
+    start: tuple[Finite, Finite]
+    end: tuple[Finite, Finite]
+    speed: Positive = 20.0
+
+
+class Waypoints(_Path):
+    """A polyline at constant speed."""
+
+    kind: Literal["waypoints"]
+    points: Annotated[list[tuple[Finite, Finite]], Field(min_length=2)]
+    speed: Positive = 20.0
+
+
+Target = Annotated[Union[Circle, Sinusoid, Line, Waypoints], Field(discriminator="kind")]
+
+
+class World(_Section):
+    """Obstacles: discs [x, y, r], boxes [x, y, width, height] or [x, y, width, height, angle], polygons."""
+
+    arena: tuple[Finite, Finite, Positive, Positive] | None = (-100.0, -100.0, 600.0, 600.0)  # x0, y0, w, h
+    circles: list[tuple[Finite, Finite, Positive]] = []
+    rectangles: list[tuple[Finite, Finite, Positive, Positive] | tuple[Finite, Finite, Positive, Positive, Finite]] = []
+    polygons: list[Annotated[list[tuple[Finite, Finite]], Field(min_length=3)]] = []
+
+
+class Control(_Section):
+    """Timing and action-selection thresholds (PAPER-NOTES 3.3, 4)."""
+
+    dt: Positive = 0.01  # s, integration step
+    period: Positive = 0.05  # s, controller period (a whole number of steps)
+    t_max: Positive = 60.0  # s
+    d_track: Positive = 80.0  # mm: capture distance (reactive -> sliding mode)
+    release: Positive = 160.0  # mm: back to reactive if the target gets this far
+    d_on: Positive = 40.0  # mm: obstacle mode on when a front/side estimate is below
+    d_off: Positive = 50.0  # mm: and off when all are above
+    io_on: Annotated[float, Field(gt=0, le=1)] = 0.5  # obstacle mode also on when a collision index exceeds
+    epsilon: Positive = 5.0  # mm: success radius around the final point
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        steps = self.period / self.dt
+        if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
+            raise ValueError(f"period must be a whole number of dt steps, got period={self.period:g} dt={self.dt:g}")
+        if self.d_off < self.d_on:
+            raise ValueError(f"d_off must be >= d_on (hysteresis), got d_on={self.d_on:g} d_off={self.d_off:g}")
+        if self.release <= self.d_track:
+            raise ValueError(f"release must exceed d_track, got d_track={self.d_track:g} release={self.release:g}")
+        return self
+
+
+class SlidingMode(_Section):
+    """Gains of the tracking law (eqs. 20-22, PAPER-NOTES 3.2); None keeps the library's defaults."""
+
+    k0: Positive | None = None  # s/mm^2, inside arctan(k0 v_r y_e)
+    k1: Positive | None = None  # mm/s
+    phi1: Positive | None = None  # mm
+    k2: Positive | None = None  # rad/s
+    phi2: Positive | None = None  # rad
+    exact_w: bool = False
+
+
+class Approach(_Section):
+    """Go-to-point for a stopped target (PAPER-NOTES 5.1)."""
+
+    k_rho: Positive = 1.0  # 1/s
+    v_max: Positive = 40.0  # mm/s
+    k_alpha: Positive = 3.0  # 1/s
+
+
+class Disturbances(_Section):
+    """Actuation noise."""
+
+    wheel_slip: NonNegative = 0.0  # standard deviation of a multiplicative wheel-speed error (0.05 = 5 %)
+
+
+class Scenario(_Section):
+    """One simulation setup."""
+
+    name: str
+    description: str = ""
+    rules: Rules = Rules()
+    robot: Robot = Robot()
+    sensors: Sensors = Sensors()
+    target: Target
+    world: World = World()
+    control: Control = Control()
+    sliding_mode: SlidingMode = SlidingMode()
+    approach: Approach = Approach()
+    disturbances: Disturbances = Disturbances()
+    source: str = Field(default="<scenario>", exclude=True)
+
+    def build_world(self) -> RobotWorld:
+        """The obstacles and arena as a `fuzzyrules.robot.world.World`."""
+        boxes = [tuple(r) + (0.0,) * (5 - len(r)) for r in self.world.rectangles]
+        return RobotWorld.build(circles=self.world.circles, rectangles=boxes, polygons=self.world.polygons,
+                                arena=self.world.arena)
+
+    def rules_path(self, which: Literal["attraction", "avoidance"]) -> Path:
+        """A `.rules` path resolved against the scenario file (the shipped file when none is named)."""
+        given = getattr(self.rules, which)
+        if given is None:
+            return SHIPPED_RULES / f"{which}.rules"
+        return (Path(self.source).parent / given).resolve()
+
+
+# ---------------------------------------------------------------- loading
+
+
+def _locate(text: str, path: str, loc: tuple) -> Span | None:
+    """Best-effort position of a key path such as ('target', 'radius') in TOML text."""
+    keys = [k for k in loc if isinstance(k, str)]
+    if not keys:
+        return None
+    lines = text.split("\n")
+    section, start = keys[:-1], 0
+    if section:
+        header = re.compile(r"^\s*\[\s*" + r"\s*\.\s*".join(map(re.escape, section)) + r"\s*\]")
+        start = next((i for i, line in enumerate(lines) if header.match(line)), -1)
+        if start < 0:
+            return None
+    key = re.compile(r"^\s*" + re.escape(keys[-1]) + r"\s*=")
+    for i in range(start, len(lines)):
+        if i > start and lines[i].lstrip().startswith("[") and section:
+            break
+        m = key.match(lines[i])
+        if m:
+            column = len(lines[i]) - len(lines[i].lstrip()) + 1
+            return Span(path, i + 1, column, i + 1, column + len(keys[-1]))
+    if section and start >= 0:
+        return Span(path, start + 1, 1, start + 1, len(lines[start]) + 1)
+    return None
+
+
+def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]:
+    out = []
+    for problem in exc.errors():
+        loc = tuple(k for k in problem["loc"] if not (isinstance(k, str) and k in ("circle", "sinusoid", "line", "waypoints")))
+        key = ".".join(str(k) for k in loc) or "(top level)"
+        message = str(problem["msg"]).removeprefix("Value error, ")
+        if problem["type"] == "extra_forbidden":
+            message = "unknown key"
+        got = problem.get("input")
+        shown = "" if problem["type"] in ("missing", "extra_forbidden") or isinstance(got, dict) else f", got {got!r}"
+        hint = "see README, 'Scenario files', for every key" if problem["type"] == "extra_forbidden" else None
+        out.append(error(f"{key}: {message}{shown}", _locate(text, path, loc), hint, "scenario"))
+    return out
+
+
+def loads_scenario(text: str, path: str = "<scenario>") -> Scenario:
+    """Parse and validate scenario TOML; raises `ScenarioError` with every problem located."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        m = re.search(r"at line (\d+), column (\d+)", str(e))
+        span = Span.point(path, int(m[1]), int(m[2])) if m else None
+        raise ScenarioError([error(f"not valid TOML: {str(e).split(' (at line')[0]}", span, code="toml")],
+                            {path: text}) from None
+    data.setdefault("name", Path(path).stem)
+    try:
+        scenario = Scenario.model_validate({**data, "source": path})
+    except ValidationError as e:
+        raise ScenarioError(_diagnostics(e, text, path), {path: text}) from None
+    problems = [error(f"rules.{which}: no such file: {scenario.rules_path(which)}", _locate(text, path, ("rules", which)),
+                      "paths are relative to the scenario file", "scenario")
+                for which in ("attraction", "avoidance") if not scenario.rules_path(which).is_file()]
+    problems += _start_problems(scenario, text, path)
+    if problems:
+        raise ScenarioError(problems, {path: text})
+    return scenario
+
+
+def _start_problems(s: Scenario, text: str, path: str) -> list[Diagnostic]:
+    """The robot must start clear of every obstacle and inside the arena."""
+    gap = float(clearance(Worlds.of(s.build_world(), 1), [s.robot.start])[0])
+    if gap < s.robot.radius:
+        return [error(f"robot.start: the robot (radius {s.robot.radius:g} mm) at {tuple(s.robot.start)} overlaps an "
+                      f"obstacle or the arena wall (clearance {gap:.1f} mm)", _locate(text, path, ("robot", "start")),
+                      "move the start or the obstacle", "scenario")]
+    return []
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioError([error(f"no such scenario file: {p}")]) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ScenarioError([error(f"cannot read {p}: {e}")]) from None
+    return loads_scenario(text, str(p))
+
+
+def target_spec(target: Target):
+    """The `fuzzyrules.sim.target` spec of a scenario's [target] table."""
+    from fuzzyrules.sim import target as t
+
+    if target.kind == "circle":
+        return t.CircleSpec(centre=target.center, radius=target.radius, start_angle=target.start_angle,
+                            speed=target.speed, direction=target.direction, sweep=target.sweep, delay=target.delay)
+    if target.kind == "sinusoid":
+        return t.SinusoidSpec(x0=target.x0, y0=target.y0, amplitude=target.amplitude, wavelength=target.wavelength,
+                              vx=target.vx, x_end=target.x_end, delay=target.delay)
+    if target.kind == "line":
+        return t.LineSpec(start=target.start, end=target.end, speed=target.speed, delay=target.delay)
+    return t.WaypointSpec(points=tuple(map(tuple, target.points)), speed=target.speed, delay=target.delay)
