@@ -19,8 +19,13 @@ Control (eq. 22; w first, because v depends on it), sat(z) = clip(z, -1, 1):
 
 With `exact_w`, w is divided by max(1 + x_e dgamma/dy_e, w_floor): the exact solution of eq. 21, which the
 paper drops (valid once x_e = 0). On s2 = 0, V = y_e^2 / 2 (eq. 18) has dV/dt = -v_r y_e sin(gamma) <= 0 when
-x_e = 0 and v_r >= 0. The default gains are tuned for a controller period of 50 ms or shorter (see
-`SlidingModeParams`); the caller maps (v, w) to wheels and saturates them.
+x_e = 0 and v_r >= 0. On the manifold (s1 = s2 = 0) |dy_e/dt| = v_r |sin gamma| < v_r: a robot that reaches it
+with a large lateral offset needs at least |y_e| / v_r to close it, so the gains must close the range first.
+
+The caller maps (v, w) to wheels and must saturate them by scaling both together (curvature kept,
+`fuzzyrules.robot.kinematics.saturate_wheels`): the commands exceed the wheel limit on purpose while far from
+the target, which makes the robot drive at the target before it turns. Clipping each wheel separately
+breaks the law (the robot runs away, with these gains and with the PAPER-NOTES ones alike).
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fuzzyrules.robot.kinematics import wrap
 from fuzzyrules.sim.target import Reference
 
 
@@ -46,28 +52,27 @@ class SlidingModeParams:
             heading alpha_r + gamma; the manifold s2 = 0 is unchanged). False = the paper's literal sum,
             which lies in (-3 pi / 2, 3 pi / 2) and can turn the long way.
 
-    Defaults: measured for a 50 ms controller period (k1 Tc / phi1 = k2 Tc / phi2 = 0.5); see
-    `GAINS_20MS` for a 20 ms period.
+    Defaults (`GAINS_50MS`, controller period Tc = 50 ms; `GAINS_20MS` only raises k0 to 0.04): the
+    boundary layers are wide, so near the manifold the law is linear with rates k1/phi1 = 10 /s and
+    k2/phi2 = 5 /s (k1 Tc / phi1 = 0.5, k2 Tc / phi2 = 0.25 at 50 ms); k1 and k2 lie above what the wheels
+    (+-100 mm/s) can give, which only matters through the curvature-keeping wheel scaling. k0 = 0.05 chatters
+    at 50 ms. Measured on the S13 circle and the S15 sine after a capture at 80 mm, heading at the target
+    +-0.5 rad: error < 5 mm after a median 1.2 s, at worst 4 s (circle) / 3 s (sine), then ~0.01 mm. The
+    PAPER-NOTES 5 gains (k1 = 50, phi1 = 5, k2 = 2, phi2 = 0.2) need up to 6.4 s.
     """
 
     k0: float = 0.02
-    k1: float = 50.0
-    phi1: float = 5.0
-    k2: float = 2.0
-    phi2: float = 0.2
+    k1: float = 400.0
+    phi1: float = 40.0
+    k2: float = 8.0
+    phi2: float = 1.6
     exact_w: bool = False
     w_floor: float = 0.2
     wrap_s2: bool = False
 
 
 GAINS_50MS = SlidingModeParams()
-GAINS_20MS = SlidingModeParams()
-
-
-def wrap(angle) -> np.ndarray:
-    """Angle(s) wrapped to (-pi, pi] (any shape, rad)."""
-    a = np.pi - np.mod(np.pi - np.asarray(angle, float), 2.0 * np.pi)
-    return np.where(a <= -np.pi, a + 2.0 * np.pi, a)
+GAINS_20MS = SlidingModeParams(k0=0.04)
 
 
 def sat(z) -> np.ndarray:
@@ -83,13 +88,17 @@ def tracking_error(pose: np.ndarray, ref: Reference) -> tuple[np.ndarray, np.nda
     return c * dx + s * dy, -s * dx + c * dy, wrap(ref.alpha - pose[:, 2])
 
 
-def sliding_surface(x_e, y_e, alpha_e, v_r, k0: float, wrap_s2: bool = False) -> tuple[np.ndarray, np.ndarray]:
+def sliding_surface(
+    x_e: np.ndarray, y_e: np.ndarray, alpha_e: np.ndarray, v_r: np.ndarray, k0: float, wrap_s2: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 20: s1 = x_e (mm), s2 = alpha_e + arctan(k0 v_r y_e) (rad, wrapped if `wrap_s2`); all (N,)."""
     s2 = alpha_e + np.arctan(k0 * v_r * y_e)
     return np.asarray(x_e, float), wrap(s2) if wrap_s2 else s2
 
 
-def control(pose: np.ndarray, ref: Reference, params: SlidingModeParams = GAINS_50MS) -> tuple[np.ndarray, np.ndarray]:
+def control(
+    pose: np.ndarray, ref: Reference, params: SlidingModeParams = GAINS_50MS
+) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 22: (v mm/s, w rad/s), each (N,), for poses (N, 3) tracking `ref` (fields (N,))."""
     x_e, y_e, alpha_e = tracking_error(pose, ref)
     s1, s2 = sliding_surface(x_e, y_e, alpha_e, ref.v_r, params.k0, params.wrap_s2)

@@ -55,7 +55,8 @@ def wheel_to_unicycle(v_r: ArrayLike, v_l: ArrayLike, L: float) -> tuple[np.ndar
     """Wheel speeds to unicycle speeds: ``v = (V_R + V_L)/2``, ``w = (V_R - V_L)/L``.
 
     Args:
-        v_r, v_l: right / left wheel speeds, broadcastable, e.g. (N,) [mm/s].
+        v_r: right wheel speed, e.g. (N,) [mm/s].
+        v_l: left wheel speed, broadcastable with ``v_r`` [mm/s].
         L: wheel base [mm].
 
     Returns:
@@ -87,7 +88,8 @@ def saturate_wheels(v_r: ArrayLike, v_l: ArrayLike, wheel_max: float) -> tuple[n
     the curvature w/v of the path, and leaves commands already within the limit unchanged.
 
     Args:
-        v_r, v_l: wheel speeds, broadcastable, e.g. (N,) [mm/s].
+        v_r: right wheel speed, e.g. (N,) [mm/s].
+        v_l: left wheel speed, broadcastable with ``v_r`` [mm/s].
         wheel_max: saturation, > 0 [mm/s].
 
     Returns:
@@ -99,7 +101,7 @@ def saturate_wheels(v_r: ArrayLike, v_l: ArrayLike, wheel_max: float) -> tuple[n
 
 
 def f(t: float, x: ArrayLike, u: ArrayLike, params: RobotParams) -> np.ndarray:
-    """Right-hand side of eq. (1), python-control style: ``xdot = f(t, x, u, params)``.
+    """Right-hand side of eq. (1), python-control style: xdot = v cos a, ydot = v sin a, adot = w.
 
     Args:
         t: time [s] (unused: the system is time-invariant).
@@ -129,7 +131,8 @@ def step_exact(pose: ArrayLike, v_r: ArrayLike, v_l: ArrayLike, dt: float, L: fl
 
     Args:
         pose: (N, 3) [mm, mm, rad].
-        v_r, v_l: wheel speeds (N,) or scalars [mm/s], used as given (saturate first).
+        v_r: right wheel speed (N,) or scalar [mm/s], used as given (saturate first).
+        v_l: left wheel speed (N,) or scalar [mm/s].
         dt: time step [s].
         L: wheel base [mm].
 

@@ -43,7 +43,7 @@ class SensorModel:
         lam: decay length lambda [mm].
         raw_max: ADC saturation (10 bits) [raw counts].
         range_max: no response at or beyond this distance; also the ray length [mm].
-        offset: (8,) per-sensor ambient offset [raw counts].
+        offset: (8,) or (N, 8) per-sensor ambient offset [raw counts].
         sigma: Gaussian noise standard deviation [raw counts].
         aperture: cone half-angle [rad]; the rays are spread evenly over [-aperture, +aperture].
         n_rays: rays per sensor (1 = a single ray along the pointing direction).
@@ -66,6 +66,18 @@ class SensorModel:
     radius: float = 35.0
     mount: np.ndarray = field(default_factory=SENSOR_MOUNT.copy)
     pointing: np.ndarray = field(default_factory=SENSOR_POINTING.copy)
+
+    def __post_init__(self) -> None:
+        for name in ("offset", "mount", "pointing"):
+            value = np.array(getattr(self, name), dtype=float)
+            # offsets may differ per robot (a per-seed spread): (N, 8) broadcasts against (N, 8) readings
+            if value.shape[-1:] != (8,) or value.ndim > (2 if name == "offset" else 1):
+                raise ValueError(f"expected {name} of shape (8,){' or (N, 8)' if name == 'offset' else ''}, "
+                                 f"but got {value.shape}")
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        if self.n_rays < 1:
+            raise ValueError(f"expected n_rays >= 1, but got {self.n_rays}")
 
     def response(self, distance: ArrayLike) -> np.ndarray:
         """Noise-free response without offset: ``min(raw_max, A exp(-(d - d0)/lam))``, 0 for d >= range.

@@ -182,15 +182,15 @@ class Worlds:
 
 
 # Per-robot obstacle components, each (n, 1, K) to broadcast against (n, P, 1) points: discs (cx, cy, r) and
-# their mask, segments a + s e (ax, ay, ex, ey) with their mask and solid flags, and the arena box (n, 1, 4).
-_Obstacles = namedtuple("_Obstacles", "cx cy r circle ax ay ex ey segment solid box")
+# their mask, segments a + s e (ax, ay, ex, ey; end y "by") with their mask and solid flags, the arena box.
+_Obstacles = namedtuple("_Obstacles", "cx cy r circle ax ay by ex ey segment solid box")
 
 
 def _obstacles(worlds: Worlds, idx: np.ndarray) -> _Obstacles:
     c, s = worlds.circles[idx][:, None], worlds.segments[idx][:, None]
     return _Obstacles(
-        c[..., 0], c[..., 1], c[..., 2], worlds.circle_mask[idx][:, None],
-        s[..., 0], s[..., 1], s[..., 2] - s[..., 0], s[..., 3] - s[..., 1], worlds.segment_mask[idx][:, None],
+        c[..., 0], c[..., 1], c[..., 2], worlds.circle_mask[idx][:, None], s[..., 0], s[..., 1], s[..., 3],
+        s[..., 2] - s[..., 0], s[..., 3] - s[..., 1], worlds.segment_mask[idx][:, None],
         worlds.solid_edge[idx][:, None], worlds.arena[idx][:, None],
     )
 
@@ -211,9 +211,9 @@ def _inside_solid(ob: _Obstacles, px: np.ndarray, py: np.ndarray, left: np.ndarr
     upwards with p on its left (``left = e x (p - a) > 0``), -1 per edge crossing downwards with p on its
     right. ``px``, ``py``: (n, P, 1); ``left``: (n, P, Ks).
     """
-    y2 = ob.ay + ob.ey
-    up = ob.solid & (ob.ay <= py) & (y2 > py) & (left > 0)
-    down = ob.solid & (y2 <= py) & (ob.ay > py) & (left < 0)
+    # compare with the stored end y, not ay + ey: neighbouring edges must agree on their shared vertex
+    up = ob.solid & (ob.ay <= py) & (ob.by > py) & (left > 0)
+    down = ob.solid & (ob.by <= py) & (ob.ay > py) & (left < 0)
     inside = np.count_nonzero(up, axis=-1) != np.count_nonzero(down, axis=-1)
     x, y, box = px[..., 0], py[..., 0], ob.box
     return inside | (x <= box[..., 0]) | (y <= box[..., 1]) | (x >= box[..., 2]) | (y >= box[..., 3])

@@ -10,7 +10,7 @@ collisions at every step. One robot is a batch of one; a robot's noise depends o
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -145,7 +145,8 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
                        near, c)
         finished_at = np.where((mode == DONE) & np.isnan(finished_at), t, finished_at)
 
-        v_r, v_l = _command(mode, pose, ref, finals, fuzzy_wheels, smc, goto, body.wheel_base)
+        measured = replace(ref, x=ref.x + seen[:, 0], y=ref.y + seen[:, 1])  # the controllers see the measurement
+        v_r, v_l = _command(mode, pose, measured, finals, fuzzy_wheels, smc, goto, body.wheel_base)
         v_r, v_l = saturate_wheels(v_r, v_l, body.wheel_max)
         if slip > 0:
             factor = 1 + slip * noise.normal(seeds, WHEEL_SLIP, k, 2)
@@ -168,9 +169,8 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             moving &= ~hit
         if progress is not None:
             progress(min(t + c.period, c.t_max), c.t_max)
-    mode = np.where(np.isin(mode, (DONE, COLLIDED)), mode, TIMEOUT)
-    log.mode[log.last] = mode
-    result = log.result(scenarios, seeds, options.kind, [path_points(spec, 400) for spec in specs])
+    outcome = np.where(np.isin(mode, (DONE, COLLIDED)), mode, TIMEOUT)
+    result = log.result(scenarios, seeds, options.kind, outcome, [path_points(spec, 400) for spec in specs])
     metrics = compute_metrics(result, path, min_clearance, finished_at, targets.duration + np.array(
         [s.target.delay for s in scenarios]), c.epsilon)
     return SimResult(**{**result.__dict__, "metrics": metrics})
@@ -226,9 +226,9 @@ class _Log:
         self.target[k] = np.column_stack([ref.x, ref.y, ref.alpha])
         self.last = k
 
-    def result(self, scenarios, seeds, kind, target_paths) -> SimResult:
+    def result(self, scenarios, seeds, kind, outcome, target_paths) -> SimResult:
         end = self.last + 1
         return SimResult(t=self.t[:end], pose=self.pose[:end], wheels=self.wheels[:end], mode=self.mode[:end],
                          target=self.target[:end], sensors=self.sensors[:end], active=self.active[:end],
-                         metrics=[], names=tuple(s.name for s in scenarios), seeds=seeds, kind=kind,
+                         outcome=outcome, metrics=[], names=tuple(s.name for s in scenarios), seeds=seeds, kind=kind,
                          target_paths=tuple(target_paths))

@@ -30,7 +30,7 @@ def compute_metrics(result: SimResult, path: np.ndarray, min_clearance: np.ndarr
     for i in range(result.n):
         r = result.robot(i)
         t, mode, pose, target = r["t"], r["mode"], r["pose"], r["target"]
-        final = int(mode[-1])
+        final = int(result.outcome[i])
         tracking = mode == TRACK
         captured = np.isin(mode, (TRACK, APPROACH))
         capture_time = float(t[np.argmax(captured)]) if captured.any() else None

@@ -24,6 +24,7 @@ class SimResult:
         target: (T, N, 3) true target pose [mm, mm, rad].
         sensors: (T, N, 8) IR distance estimates the controllers saw [mm].
         active: (T, N) bool, the robot was still running at that tick.
+        outcome: (N,) final mode code: done, collided or timeout.
         metrics: one dict per robot (see `fuzzyrules.sim.metrics`).
         names: (N,) scenario names; seeds: (N,) seeds; kind: "t1" or "it2".
         target_paths: (N,) arrays (P, 2) of the whole target path, for plots.
@@ -36,6 +37,7 @@ class SimResult:
     target: np.ndarray
     sensors: np.ndarray
     active: np.ndarray
+    outcome: np.ndarray
     metrics: list[dict]
     names: tuple[str, ...]
     seeds: np.ndarray

@@ -27,7 +27,7 @@ import numpy as np
 class CircleSpec:
     """Arc of a circle at constant `speed` (mm/s), from `start_angle` (rad, polar angle about `centre`).
 
-    Give exactly one of `sweep` (rad, > 0) or `duration` (s). `direction` is "ccw" or "cw".
+    Give exactly one of `sweep` (rad, >= 0) or `duration` (s, >= 0). `direction` is "ccw" or "cw".
     """
 
     centre: tuple[float, float]
@@ -42,7 +42,10 @@ class CircleSpec:
 
 @dataclass(frozen=True)
 class SinusoidSpec:
-    """x = x0 + vx tau, y = y0 + amplitude sin(2 pi (x - x0) / wavelength), until x reaches x_end (PAPER-NOTES S15)."""
+    """x = x0 + vx tau, y = y0 + amplitude sin(2 pi (x - x0) / wavelength), until x = x_end (PAPER-NOTES S15).
+
+    Its speed v_r = sqrt(vx^2 + ydot^2) varies along the path.
+    """
 
     x0: float
     y0: float
@@ -77,7 +80,11 @@ Spec = CircleSpec | SinusoidSpec | LineSpec | WaypointSpec
 
 @dataclass(frozen=True)
 class Reference:
-    """Reference signals of N targets at one instant; every field is an (N,) array (mm, s, rad)."""
+    """Reference signals of N targets at one instant; every field is an (N,) array.
+
+    x, y (mm); alpha = heading alpha_r (rad); v_r (mm/s), w_r (rad/s), dv_r (mm/s^2); stopped (bool, past the
+    final point); xdot, ydot (mm/s).
+    """
 
     x: np.ndarray
     y: np.ndarray
@@ -97,13 +104,15 @@ def _f(specs, name) -> np.ndarray:
 def _circle(specs):
     """Parameters of circles: sign +1 ccw / -1 cw, angular rate om = speed / R (rad/s)."""
     for s in specs:
-        if s.radius <= 0 or s.speed <= 0 or s.direction not in ("ccw", "cw") or (s.sweep is None) == (s.duration is None):
-            raise ValueError(f"bad CircleSpec {s}: need radius, speed > 0, direction ccw/cw, one of sweep/duration")
-    p = {"cx": np.array([s.centre[0] for s in specs], float), "cy": np.array([s.centre[1] for s in specs], float),
-         "r": _f(specs, "radius"), "th0": _f(specs, "start_angle"),
-         "sg": np.array([1.0 if s.direction == "ccw" else -1.0 for s in specs]), "speed": _f(specs, "speed")}
+        end = (s.sweep is None) != (s.duration is None) and min(s.sweep or 0.0, s.duration or 0.0) >= 0
+        if s.radius <= 0 or s.speed <= 0 or s.direction not in ("ccw", "cw") or not end:
+            raise ValueError(f"bad CircleSpec {s}: need radius, speed > 0, ccw/cw, one sweep/duration >= 0")
+    p = {"cx": np.array([s.centre[0] for s in specs], float),
+         "cy": np.array([s.centre[1] for s in specs], float),
+         "r": _f(specs, "radius"), "th0": _f(specs, "start_angle"), "speed": _f(specs, "speed"),
+         "sg": np.array([1.0 if s.direction == "ccw" else -1.0 for s in specs])}
     om = p["speed"] / p["r"]
-    p["dur"] = np.array([s.duration if s.duration is not None else s.sweep / o for s, o in zip(specs, om)], float)
+    p["dur"] = np.array([s.sweep / o if s.duration is None else s.duration for s, o in zip(specs, om)], float)
     return p
 
 
@@ -119,14 +128,15 @@ def _circle_eval(p, i, tau):
 def _sinusoid(specs):
     for s in specs:
         if s.wavelength <= 0 or s.vx == 0 or (s.x_end - s.x0) / s.vx < 0:
-            raise ValueError(f"bad SinusoidSpec {s}: need wavelength > 0, vx != 0, x_end reached moving at vx")
+            raise ValueError(f"bad SinusoidSpec {s}: need wavelength > 0, vx != 0, x_end reachable at vx")
     p = {k: _f(specs, k) for k in ("x0", "y0", "amplitude", "wavelength", "vx")}
     p["dur"] = (_f(specs, "x_end") - p["x0"]) / p["vx"]
     return p
 
 
 def _sinusoid_eval(p, i, tau):
-    """Sinusoid: u = k vx tau (k = 2 pi / wavelength); y = y0 + A sin u, ydot = A k vx cos u, yddot = -A k^2 vx^2 sin u."""
+    """Sinusoid: u = k vx tau, k = 2 pi / wavelength; y = y0 + A sin u, ydot = A k vx cos u,
+    yddot = -A k^2 vx^2 sin u; xdot = vx, xddot = 0."""
     vx, a, k = p["vx"][i], p["amplitude"][i], 2.0 * np.pi / p["wavelength"][i]
     u = k * vx * tau
     return (p["x0"][i] + vx * tau, p["y0"][i] + a * np.sin(u), vx + 0.0 * tau, a * k * vx * np.cos(u),
@@ -134,7 +144,7 @@ def _sinusoid_eval(p, i, tau):
 
 
 def _waypoints(specs):
-    """Polylines padded to a common vertex count K by repeating the last vertex (zero-length padding segments)."""
+    """Polylines padded to one vertex count K by repeating the last vertex (zero-length padding segments)."""
     polys = []
     for s in specs:
         pts = np.asarray(s.points, float).reshape(-1, 2)
@@ -151,11 +161,13 @@ def _waypoints(specs):
     unit = seg / np.where(length > 0, length, 1.0)[..., None]
     nseg = np.array([len(q) - 1 for q in polys])
     speed = _f(specs, "speed")
-    return {"pts": pts, "unit": unit, "cum": cum, "nseg": nseg, "speed": speed, "dur": cum[np.arange(len(polys)), nseg] / speed}
+    total = cum[np.arange(len(polys)), nseg]
+    return {"pts": pts, "unit": unit, "cum": cum, "nseg": nseg, "speed": speed, "dur": total / speed}
 
 
 def _waypoints_eval(p, i, tau):
-    """Polyline: arc length s = speed tau; segment j with cum_j <= s < cum_{j+1} (last segment at the end); acc = 0."""
+    """Polyline: arc length s = speed tau, on segment j with cum_j <= s < cum_{j+1} (the last segment at
+    the end); acceleration 0."""
     s = p["speed"][i] * tau
     cum = p["cum"][i]
     j = np.minimum(np.sum(cum[:, 1:] <= s[:, None], axis=1), p["nseg"][i] - 1)
@@ -177,7 +189,7 @@ class Targets:
     """N robots' targets, grouped by kind; `at(t)` evaluates all of them at times t, shape (N,) or scalar."""
 
     def __init__(self, groups: list[tuple[object, dict, np.ndarray, np.ndarray]], n: int):
-        self._groups, self.n = groups, n  # (eval fn, params, robot indices, delays) per kind
+        self._groups, self.n = groups, n  # per kind: (evaluate, params, robot indices, delays)
 
     @classmethod
     def from_specs(cls, specs: Sequence[Spec]) -> Targets:
@@ -200,6 +212,20 @@ class Targets:
         for _, p, idx, _ in self._groups:
             out[idx] = p["dur"]
         return out
+
+    @property
+    def end_time(self) -> np.ndarray:
+        """(N,) time (s) at which each target stops: delay + duration."""
+        out = self.duration
+        for _, _, idx, delay in self._groups:
+            out[idx] += delay
+        return out
+
+    @property
+    def final_points(self) -> np.ndarray:
+        """(N, 2) points (mm) where the targets stop."""
+        r = self.at(math.inf)
+        return np.stack([r.x, r.y], axis=1)
 
     def at(self, t) -> Reference:
         """Reference signals at times t (s, scalar or (N,)); see the module docstring for the formulas."""
@@ -243,6 +269,8 @@ def final_point(spec: Spec) -> np.ndarray:
 
 
 def path_points(spec: Spec, n: int) -> np.ndarray:
-    """(n, 2) points (mm) of the whole path, equally spaced in time (polyline corners are included exactly
-    when a sample falls on them; pass `spec.points` to draw a polyline's corners)."""
+    """(n, 2) points (mm) of the whole path, from the first to the final point, equally spaced in time.
+
+    A polyline's corners are only hit when a sample falls on them; draw `spec.points` for exact corners.
+    """
     return _single_positions(spec, np.linspace(0.0, duration(spec), n))

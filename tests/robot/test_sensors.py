@@ -1,4 +1,4 @@
-"""IR sensor ring: layout, cone distances computed by hand, response model and its inverse, noise, batching."""
+"""IR sensor ring: layout, hand-computed cone distances, response model and inverse, noise, batching."""
 
 from __future__ import annotations
 
@@ -62,7 +62,8 @@ def test_nothing_in_range_gives_offset():
 
 def test_response_values_and_range():
     model = SensorModel()
-    np.testing.assert_allclose(model.response([20.0, 30.0, 40.0, 60.0]), [737.3, 494.2, 331.3, 148.9], atol=0.1)
+    expected = [737.3, 494.2, 331.3, 148.9]  # PAPER-NOTES 1.2
+    np.testing.assert_allclose(model.response([20.0, 30.0, 40.0, 60.0]), expected, atol=0.1)
     assert model.response(0.0) == 1023.0  # saturated
     assert model.response(99.9) > 0 and model.response(100.0) == 0 and model.response(150.0) == 0
 
@@ -99,7 +100,8 @@ def test_batch_equals_row_by_row():
     rng = np.random.default_rng(7)
     worlds = [
         World.build(circles=[(60.0, 0.0, 15.0), (-40.0, 50.0, 10.0)], arena=(-150.0, -150.0, 300.0, 300.0)),
-        World.build(rectangles=[(0.0, 60.0, 40.0, 20.0, 0.4)], polygons=[[(-80, -80), (-20, -70), (-60, -20)]]),
+        World.build(rectangles=[(0.0, 60.0, 40.0, 20.0, 0.4)], arena=(-90.0, -90.0, 180.0, 180.0),
+                    polygons=[[(-80, -80), (-20, -70), (-60, -20)]]),
     ]
     index = rng.integers(0, 2, 12)
     pose = rng.uniform([-60, -60, -np.pi], [60, 60, np.pi], size=(12, 3))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from fuzzyrules.robot.world import World, Worlds, clearance, ray_cast
@@ -58,6 +58,8 @@ def test_ray_rotated_rectangles():
     assert cast(upright, (0.0, 0.0), 0.0) == pytest.approx(95.0, abs=1e-9)
     assert cast(upright, (100.0, -50.0), np.pi / 2) == pytest.approx(30.0, abs=1e-9)
     assert cast(upright, (0.0, 30.0), 0.0) == MAX  # passes above it
+    box = World.build(rectangles=[(100.0, 5.0, 10.0, 10.0, 0.0)])  # x in [95, 105], y in [0, 10]
+    assert cast(box, (0.0, 0.0), 0.0) == pytest.approx(95.0, abs=1e-9)  # grazes along the bottom edge
 
 
 def test_ray_polygon_concave_and_inside():
@@ -76,6 +78,7 @@ def test_ray_arena_walls_from_inside():
     assert cast(w, (0.0, 0.0), np.pi / 6) == pytest.approx(500.0 / np.cos(np.pi / 6), abs=1e-9)
     assert cast(w, (0.0, 0.0), 0.0, max_range=100.0) == 100.0
     assert cast(w, (-150.0, 0.0), 0.0) == 0.0  # outside the arena = inside the walls
+    assert cast(w, (-150.0, 0.0), np.pi) == 0.0  # even when looking away
 
 
 def test_miss_gives_max_range():
@@ -195,6 +198,8 @@ def _area(tri):
 
 
 @settings(max_examples=150, deadline=None)
+@example([], [], [[(0.0, 0.0), (0.0, 1.0), (-3.0, 1e-193)]], (1.0, 0.0), 0.0)  # t * den underflowed to 0
+@example([(0.0, 0.0, 5.0)], [], [[(0.0, 1.0), (0.0, -1.9e-59), (3.0, 0.0)]], (-6.0, 0.0), -3.6e-163)  # by
 @given(circles, rectangles, triangles, st.tuples(st.floats(-190.0, 190.0), st.floats(-190.0, 190.0)),
        st.floats(-np.pi, np.pi))
 def test_hit_point_lies_on_a_boundary(circ, rects, tris, origin, angle):
