@@ -1,0 +1,149 @@
+"""`fuzzy simulate` and `fuzzy compare`: run scenarios, write results atomically, print summaries."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from fuzzyrules.errors import FuzzyRulesError
+from fuzzyrules.sim.compare import compare, conditions
+from fuzzyrules.sim.loop import Options, simulate
+from fuzzyrules.sim.result import MODES
+from fuzzyrules.sim.scenario import load_scenario
+from fuzzyrules_cli.files import write_atomic
+from fuzzyrules_cli.render import diagnostic
+
+
+class Kind(str, Enum):
+    t1 = "t1"
+    it2 = "it2"
+
+
+def _fail(console: Console, e: FuzzyRulesError) -> None:
+    for d in e.diagnostics:
+        diagnostic(console, d, e.sources)
+    raise typer.Exit(1)
+
+
+def _floats(text: str | None, option: str) -> list[float] | None:
+    if text is None:
+        return None
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise typer.BadParameter(f"expected comma-separated numbers, got {text!r}", param_hint=option) from None
+    if not values or any(v < 0 or not np.isfinite(v) for v in values):
+        raise typer.BadParameter(f"expected finite numbers >= 0, got {text!r}", param_hint=option)
+    return values
+
+
+def _progress(console: Console, label: str):
+    return Progress(TextColumn(f"[bold]{escape(label)}"), BarColumn(), TextColumn("{task.completed:.1f}/{task.total:.0f} s"),
+                    TimeRemainingColumn(), console=console, transient=True)
+
+
+def trajectory_csv(result, index: int = 0) -> str:
+    """The logged signals of one robot: time, pose, wheels, mode, target pose, IR estimates."""
+    r = result.robot(index)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["t", "x", "y", "heading", "VR", "VL", "mode", "target_x", "target_y", "target_heading",
+                     *(f"ir{j}" for j in range(8))])
+    for k in range(len(r["t"])):
+        writer.writerow([f"{r['t'][k]:.3f}", *(f"{v:.6f}" for v in r["pose"][k]), *(f"{v:.6f}" for v in r["wheels"][k]),
+                         MODES[int(r["mode"][k])], *(f"{v:.6f}" for v in r["target"][k]),
+                         *(f"{v:.3f}" for v in r["sensors"][k])])
+    return buffer.getvalue()
+
+
+def _png(figure) -> bytes:
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=120)
+    return buffer.getvalue()
+
+
+def _summary(console: Console, metrics: dict, title: str) -> None:
+    table = Table("metric", "value", title=title, title_justify="left")
+    for key, value in metrics.items():
+        table.add_row(key, f"{value:.2f}" if isinstance(value, float) else str(value))
+    console.print(table)
+
+
+def register(app: typer.Typer) -> None:
+    """Add `simulate` and `compare` to the `fuzzy` app."""
+
+    @app.command("simulate")
+    def simulate_command(
+        scenario: Annotated[Path, typer.Argument(help="A scenario .toml file (see scenarios/).", show_default=False)],
+        kind: Annotated[Kind, typer.Option("--type", "-t", help="Type-1 or interval type-2 fuzzy controllers.")] = Kind.t1,
+        seed: Annotated[int, typer.Option(min=0, help="Noise seed: the same seed gives the same run, bit for bit.")] = 0,
+        out: Annotated[Path | None, typer.Option("--out", "-o", help="Output folder [default: out/SCENARIO-TYPE-sSEED].")] = None,
+        gif: Annotated[bool, typer.Option("--gif", help="Also write an animation, trajectory.gif.")] = False,
+        fou_scale: Annotated[float, typer.Option(min=0, help="IT2 footprint scale (0 = T1).")] = 1.0,
+        sensor_noise: Annotated[float | None, typer.Option(min=0, help="IR noise sigma [raw counts].")] = None,
+        target_noise: Annotated[float | None, typer.Option(min=0, help="Target measurement noise sigma [mm].")] = None,
+        wheel_slip: Annotated[float | None, typer.Option(min=0, help="Wheel-speed error sigma (0.05 = 5 %).")] = None,
+    ) -> None:
+        """Simulate one scenario: writes trajectory.csv, metrics.json and trajectory.png, prints a summary."""
+        console = Console(highlight=False)
+        try:
+            s = load_scenario(scenario)
+            options = Options(kind=kind.value, fou_scale=fou_scale, sensor_noise=sensor_noise,
+                              target_noise=target_noise, wheel_slip=wheel_slip)
+            with _progress(console, f"{s.name} ({kind.value})") as bar:
+                task = bar.add_task("run", total=s.control.t_max)
+                result = simulate([s], [seed], options, progress=lambda t, _: bar.update(task, completed=t))
+        except FuzzyRulesError as e:
+            _fail(console, e)
+        from fuzzyrules.plot.trajectory import save_gif, trajectory_figure
+
+        folder = out or Path("out") / f"{s.name}-{kind.value}-s{seed}"
+        metrics = result.metrics[0]
+        write_atomic(folder / "trajectory.csv", trajectory_csv(result))
+        write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+        write_atomic(folder / "trajectory.png", _png(trajectory_figure(result, s, 0)))
+        if gif:
+            save_gif(result, s, 0, folder / "trajectory.gif")
+        _summary(console, metrics, f"{s.name}, {kind.value}, seed {seed}")
+        console.print(f"wrote {folder}/trajectory.csv, metrics.json, trajectory.png" + (", trajectory.gif" if gif else ""))
+
+    @app.command("compare")
+    def compare_command(
+        scenarios: Annotated[list[str], typer.Argument(help="Scenario .toml files, or 'random' (one random "
+                                                       "scenario per seed).", show_default=False)],
+        seeds: Annotated[int, typer.Option(min=1, help="Seeds per scenario (paired: T1 and IT2 share them).")] = 1,
+        seed0: Annotated[int, typer.Option(min=0, help="First seed.")] = 0,
+        noise: Annotated[str | None, typer.Option(help="IR noise sigmas to sweep, e.g. 0,10,25 [raw counts].")] = None,
+        target_noise: Annotated[str | None, typer.Option(help="Target measurement noise sigmas [mm].")] = None,
+        wheel_slip: Annotated[str | None, typer.Option(help="Wheel-slip sigmas, e.g. 0,0.05.")] = None,
+        fou_scale: Annotated[str | None, typer.Option(help="IT2 footprint scales, e.g. 0.5,1,1.5.")] = None,
+        out: Annotated[Path, typer.Option("--out", "-o", help="Folder for runs.csv, summary.csv, compare.png.")] = Path("out/compare"),
+    ) -> None:
+        """T1 against IT2 on the same scenarios and seeds: the paper's Table 1, or paired statistics."""
+        console = Console(highlight=False)
+        sweeps = conditions(_floats(noise, "--noise"), _floats(target_noise, "--target-noise"),
+                            _floats(wheel_slip, "--wheel-slip"), _floats(fou_scale, "--fou-scale"))
+        try:
+            loaded = [name if name == "random" else load_scenario(name) for name in scenarios]
+            total = len(loaded) * len(sweeps) * 2
+            with Progress(TextColumn("[bold]comparing"), BarColumn(), TextColumn("{task.completed}/{task.total} batches"),
+                          TimeRemainingColumn(), console=console, transient=True) as bar:
+                task = bar.add_task("compare", total=total)
+                report = compare(loaded, list(range(seed0, seed0 + seeds)), sweeps,
+                                 progress=lambda: bar.advance(task))
+        except FuzzyRulesError as e:
+            _fail(console, e)
+        from fuzzyrules_cli.compare_render import render_report
+
+        render_report(console, report, out)
