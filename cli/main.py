@@ -21,7 +21,7 @@ Abort = typer.Abort
 
 import fuzzyrules
 from fuzzyrules.errors import FuzzyRulesError, error
-from fuzzyrules_cli import plot, render
+from fuzzyrules_cli import plot, render, simulate
 from fuzzyrules_cli.files import write_atomic
 
 EXIT_OK = 0
@@ -38,6 +38,7 @@ app = typer.Typer(
 
 
 plot.register(app)
+simulate.register(app)
 
 
 class Format(str, Enum):

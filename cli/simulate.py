@@ -136,12 +136,11 @@ def register(app: typer.Typer) -> None:
                             _floats(wheel_slip, "--wheel-slip"), _floats(fou_scale, "--fou-scale"))
         try:
             loaded = [name if name == "random" else load_scenario(name) for name in scenarios]
-            total = len(loaded) * len(sweeps) * 2
             with Progress(TextColumn("[bold]comparing"), BarColumn(), TextColumn("{task.completed}/{task.total} batches"),
                           TimeRemainingColumn(), console=console, transient=True) as bar:
-                task = bar.add_task("compare", total=total)
+                task = bar.add_task("compare", total=None)
                 report = compare(loaded, list(range(seed0, seed0 + seeds)), sweeps,
-                                 progress=lambda: bar.advance(task))
+                                 progress=lambda done, total: bar.update(task, completed=done, total=total))
         except FuzzyRulesError as e:
             _fail(console, e)
         from fuzzyrules_cli.compare_render import render_report

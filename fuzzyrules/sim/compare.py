@@ -9,11 +9,12 @@ the capture time and the clearance are compared beside it.
 from __future__ import annotations
 
 import itertools
+import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from fuzzyrules.sim.generate import random_scenarios
-from fuzzyrules.sim.loop import Options, simulate
+from fuzzyrules.sim.loop import SHARED, Options, simulate
 from fuzzyrules.sim.scenario import Scenario
 from fuzzyrules.sim.stats import paired_summary, wilson_interval
 
@@ -53,27 +54,40 @@ class Report:
 
 
 def compare(scenarios: Sequence[Scenario | str], seeds: Sequence[int], sweep: Sequence[Condition],
-            progress: Callable[[], None] | None = None) -> Report:
+            progress: Callable[[int, int], None] | None = None) -> Report:
     """Run T1 and IT2 on every scenario ('random': one random scenario per seed) and condition.
+
+    All (scenario, seed) pairs of a condition step in one lockstep batch per controller type when their
+    scenarios share what a batch must share (timing, gains, sensors), else one batch per scenario.
 
     Returns:
         The runs and, per scenario and condition, success rates and paired summaries of `COMPARED`.
+        `progress` is called with (batches done, batches in all) after each batch.
     """
     report = Report(seeds=len(seeds))
-    for scenario, condition in itertools.product(scenarios, sweep):
-        batch = random_scenarios(seeds) if scenario == "random" else [scenario] * len(seeds)
-        name = "random" if scenario == "random" else scenario.name
-        by_kind = {}
-        for kind in ("t1", "it2"):
-            options = Options(kind=kind, fou_scale=condition.fou_scale, sensor_noise=condition.sensor_noise,
-                              target_noise=condition.target_noise, wheel_slip=condition.wheel_slip)
-            result = simulate(batch, seeds, options)
-            by_kind[kind] = result.metrics
-            for m in result.metrics:
-                report.runs.append({"group": name, "condition": condition.label(), **m})
-            if progress is not None:
-                progress()
-        report.groups.append(_group(name, condition, by_kind["t1"], by_kind["it2"]))
+    named = [("random", random_scenarios(seeds)) if s == "random" else (s.name, [s] * len(seeds)) for s in scenarios]
+    batches: dict[str, list[tuple[str, list[Scenario]]]] = {}
+    for name, members in named:
+        key = json.dumps([m.model_dump(include=set(SHARED)) for m in members[:1]], sort_keys=True, default=str)
+        batches.setdefault(key, []).append((name, members))
+    done, total = 0, len(sweep) * len(batches) * 2
+    for condition in sweep:
+        metrics: dict[str, dict[str, list[dict]]] = {name: {} for name, _ in named}
+        for group in batches.values():
+            batch = [s for _, members in group for s in members]
+            for kind in ("t1", "it2"):
+                options = Options(kind=kind, fou_scale=condition.fou_scale, sensor_noise=condition.sensor_noise,
+                                  target_noise=condition.target_noise, wheel_slip=condition.wheel_slip)
+                result = simulate(batch, list(seeds) * len(group), options)
+                for k, (name, _) in enumerate(group):
+                    metrics[name][kind] = result.metrics[k * len(seeds):(k + 1) * len(seeds)]
+                done += 1
+                if progress is not None:
+                    progress(done, total)
+        for name, _ in named:
+            for kind in ("t1", "it2"):
+                report.runs += [{"group": name, "condition": condition.label(), **m} for m in metrics[name][kind]]
+            report.groups.append(_group(name, condition, metrics[name]["t1"], metrics[name]["it2"]))
     return report
 
 
@@ -89,6 +103,6 @@ def _group(name: str, condition: Condition, t1: list[dict], it2: list[dict]) -> 
     for metric in COMPARED:
         a = [p[0][metric] for p in both]
         b = [p[1][metric] for p in both]
-        out[metric] = paired_summary(a, b) if both else None
+        out[metric] = paired_summary(a, b, lower_is_better=metric != "min_clearance") if both else None
         out[f"{metric}_values"] = (a, b)
     return out

@@ -43,11 +43,15 @@ class Options:
     wheel_slip: float | None = None  # fraction; None: the scenario's
 
 
+SHARED = ("control", "sliding_mode", "approach", "disturbances", "sensors")
+"""Scenario sections that every scenario of one lockstep batch must share."""
+
+
 def _shared(scenarios: Sequence[Scenario]) -> Scenario:
     """Scenarios of one batch must share timing, gains and robot body (they step in lockstep)."""
     first = scenarios[0]
     for s in scenarios[1:]:
-        for part in ("control", "sliding_mode", "approach", "disturbances", "sensors"):
+        for part in SHARED:
             if getattr(s, part) != getattr(first, part):
                 raise CompileError([error(f"scenarios '{first.name}' and '{s.name}' differ in [{part}]: "
                                           "one batch steps in lockstep and shares it")])
