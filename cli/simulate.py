@@ -118,6 +118,20 @@ def register(app: typer.Typer) -> None:
         _summary(console, metrics, f"{s.name}, {kind.value}, seed {seed}")
         console.print(f"wrote {folder}/trajectory.csv, metrics.json, trajectory.png" + (", trajectory.gif" if gif else ""))
 
+    @app.command("scenario")
+    def scenario_command(
+        seed: Annotated[int, typer.Argument(min=0, help="Seed of the random scenario.", show_default=False)],
+        out: Annotated[Path | None, typer.Option("--out", "-o", help="Write the TOML here (else print it).")] = None,
+    ) -> None:
+        """Write a random scenario (obstacles, target path, start heading) generated from a seed."""
+        from fuzzyrules.sim.generate import random_scenario, to_toml
+
+        text = to_toml(random_scenario(seed))
+        if out is None:
+            print(text, end="")
+        else:
+            write_atomic(out, text)
+
     @app.command("compare")
     def compare_command(
         scenarios: Annotated[list[str], typer.Argument(help="Scenario .toml files, or 'random' (one random "

@@ -38,7 +38,8 @@ from matplotlib.transforms import offset_copy
 from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, MODES, TRACK, SimResult
 from fuzzyrules.sim.scenario import Scenario
 
-__all__ = ["GIF_MAX_FRAMES", "MODE_COLORS", "RUNNING", "comparison_figure", "save_gif", "trajectory_figure"]
+__all__ = ["GIF_MAX_FRAMES", "MODE_COLORS", "RUNNING", "comparison_figure", "gif_frames", "legend_handles",
+           "mode_segments", "save_gif", "trajectory_figure"]
 
 RUNNING = (ATTRACT, AVOID, TRACK, APPROACH)
 """The modes a robot drives in (the others are terminal)."""
@@ -58,10 +59,11 @@ PANEL_BOX = (5.2, 4.6)
 TEXT_WIDTH, TEXT_HEIGHT = 2.4, 1.3
 """Inches: the metrics box beside a trajectory figure, below each comparison panel."""
 GAP = 12
-LABEL_SIZE = (62.0, 30.0)
-"""Points: about the size of a capture label."""
 """Points from the right of a trajectory figure's axes to its metrics box."""
-GIF_SIZE, GIF_DPI = (5.0, 4.6), 80
+LABEL_SIZE = (62.0, 30.0)
+"""Points: about the size of a capture label (to find a free side for it)."""
+GIF_BOX, GIF_DPI = (4.6, 3.8), 80
+"""Inches: the largest data area of a GIF frame; its resolution."""
 GIF_MAX_FRAMES = 300
 
 
@@ -69,7 +71,7 @@ GIF_MAX_FRAMES = 300
 
 
 class _Run:
-    """One robot's logged signals, with the collision pose appended (it is logged after the last active tick)."""
+    """One robot's logged signals, with the collision pose appended (logged after the last active tick)."""
 
     def __init__(self, result: SimResult, index: int):
         if not 0 <= index < result.n:
@@ -123,7 +125,7 @@ def _color(mode: int):
 
 
 def _draw_world(ax, scenario: Scenario) -> int:
-    """Obstacles filled grey (discs, then rectangles and polygons) and the arena walls; returns the obstacle count."""
+    """Obstacles filled grey (discs, then rectangles and polygons) and the arena walls; returns the count."""
     world = scenario.build_world()
     count = 0
     for cx, cy, r in world.circles:
@@ -181,7 +183,7 @@ def _draw_run(ax, run: _Run, scenario: Scenario, snapshots: int, mm_per_pt: floa
 
     # bodies: snapshots first (under), then start, capture, end
     n = len(run.t)
-    snaps = np.unique(np.round(np.linspace(0, n - 1, snapshots + 2)[1:-1]).astype(int)) if snapshots > 0 else []
+    snaps = np.unique(np.round(np.linspace(0, n - 1, snapshots + 2)[1:-1]).astype(int)) if snapshots else []
     for k in snaps:
         _body(ax, run.pose[k], radius, "0.5", gid="body:snapshot", alpha=0.06, width=0.8, zorder=2.2)
         ax.plot([run.pose[k, 0], run.target[k, 0]], [run.pose[k, 1], run.target[k, 1]], color="0.4",
@@ -202,16 +204,19 @@ def _draw_run(ax, run: _Run, scenario: Scenario, snapshots: int, mm_per_pt: floa
     ax.plot(run.pose[released, 0], run.pose[released, 1], marker="X", markersize=11, linestyle="none",
             markerfacecolor=MODE_COLORS[ATTRACT], markeredgecolor="black", zorder=8, gid="release")
     ax.plot(run.pose[captures, 0], run.pose[captures, 1], marker="*", markersize=20, linestyle="none",
-            markerfacecolor=CAPTURE_COLOR, markeredgecolor="black", markeredgewidth=1.0, zorder=8, gid="capture")
+            markerfacecolor=CAPTURE_COLOR, markeredgecolor="black", markeredgewidth=1.0, zorder=8,
+            gid="capture")
     crowd = np.vstack([run.pose[:, :2], tp, *_outlines(scenario)])
     for i in captures:
         (sx, sy), ha, va = _free_side(run.pose[i, :2], crowd, mm_per_pt)
         ax.annotate(f"capture\n{run.t[i]:.2f} s", run.pose[i, :2], xytext=(14 * sx, 14 * sy),
                     textcoords="offset points", fontsize=8.5, fontweight="bold", ha=ha, va=va, zorder=9,
                     gid="capture-label",
-                    bbox=dict(boxstyle="round,pad=0.25", facecolor="white", edgecolor=CAPTURE_COLOR, alpha=0.9))
+                    bbox=dict(boxstyle="round,pad=0.25", facecolor="white", edgecolor=CAPTURE_COLOR,
+                              alpha=0.9))
 
-    ax.plot(*run.pose[0, :2], marker="o", markersize=6, color="0.15", linestyle="none", zorder=8, gid="robot-start")
+    ax.plot(*run.pose[0, :2], marker="o", markersize=6, color="0.15", linestyle="none", zorder=8,
+            gid="robot-start")
     ax.plot(*run.pose[-1, :2], marker="o", markersize=6, markerfacecolor="white", markeredgecolor="black",
             markeredgewidth=1.2, linestyle="none", zorder=8, gid="robot-end")
     return {"segments": len(segments), "switches": len(switches), "captures": len(captures),
@@ -243,7 +248,8 @@ def _metrics_text(metrics: dict) -> str:
     if capture is None:
         captured = "never"
     else:
-        captured = f"{capture:.2f} s" + ("" if metrics.get("captured_while_moving", True) else " (target stopped)")
+        stopped = not metrics.get("captured_while_moving", True)
+        captured = f"{capture:.2f} s" + (" (target stopped)" if stopped else "")
     lines = [
         f"outcome: {outcome}",
         f"path: {mm('path_total')}",
@@ -266,8 +272,9 @@ def _text_box(ax, metrics: dict, where: str) -> None:
     else:
         ax.set_axis_off()
         xy, transform = (0.0, 1.0), ax.transAxes
-    ax.text(*xy, _metrics_text(metrics), transform=transform, ha="left", va="top", fontsize=8.5, family="monospace",
-            gid="metrics", clip_on=False, bbox=dict(boxstyle="round,pad=0.4", facecolor="white", edgecolor="0.6"))
+    ax.text(*xy, _metrics_text(metrics), transform=transform, ha="left", va="top", fontsize=8.5,
+            family="monospace", gid="metrics", clip_on=False,
+            bbox=dict(boxstyle="round,pad=0.4", facecolor="white", edgecolor="0.6"))
 
 
 def _axes_size(xlim, ylim, width: float, height: float) -> tuple[float, float]:
@@ -285,9 +292,8 @@ def _limits(runs: Sequence[_Run], scenario: Scenario, extent: str = "content"):
     radius = scenario.robot.radius
     world = scenario.build_world()
     pts = [np.vstack([r.pose[:, :2] - radius, r.pose[:, :2] + radius, r.target_path]) for r in runs]
-    pts += [np.column_stack([world.circles[:, 0] - world.circles[:, 2], world.circles[:, 1] - world.circles[:, 2]]),
-            np.column_stack([world.circles[:, 0] + world.circles[:, 2], world.circles[:, 1] + world.circles[:, 2]]),
-            *world.polygons]
+    centres, radii = world.circles[:, :2], world.circles[:, 2:]
+    pts += [centres - radii, centres + radii, *world.polygons]
     allp = np.vstack([p for p in pts if len(p)])
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     margin = max(25.0, 0.06 * float(np.max(hi - lo)))
@@ -313,8 +319,9 @@ def _setup_axes(ax, xlim, ylim) -> None:
     ax.set_axisbelow(True)
 
 
-def legend_handles(scenario: Scenario) -> list:
-    """The legend entries of a trajectory figure: the four modes, the markers and the robot body."""
+def legend_handles(scenario: Scenario, snapshots: bool = False) -> list:
+    """The legend entries of a trajectory figure: the four modes, the markers and the robot body (and the
+    snapshots)."""
     handles = [Line2D([], [], color=MODE_COLORS[m], linewidth=PATH_WIDTH, label=f"robot: {MODES[m]}")
                for m in RUNNING]
     handles += [
@@ -330,10 +337,15 @@ def legend_handles(scenario: Scenario) -> list:
                linestyle="none", label="mode switch"),
         Line2D([], [], marker="*", markersize=15, markerfacecolor=CAPTURE_COLOR, markeredgecolor="black",
                linestyle="none", label="capture (reactive \u2192 sliding mode)"),
-        Line2D([], [], marker="o", markersize=13, markerfacecolor=to_rgba("0.15", 0.18), markeredgecolor="0.15",
-               linestyle="none", label=f"robot body (r = {scenario.robot.radius:g} mm)"),
+        Line2D([], [], marker="o", markersize=13, markerfacecolor=to_rgba("0.15", 0.18),
+               markeredgecolor="0.15", linestyle="none",
+               label=f"robot body (r = {scenario.robot.radius:g} mm)"),
         Rectangle((0, 0), 1, 1, facecolor=OBSTACLE_FACE, edgecolor=OBSTACLE_EDGE, label="obstacle"),
     ]
+    if snapshots:
+        handles.append(Line2D([], [], color="0.4", linewidth=0.7, marker="o", markersize=4,
+                              markerfacecolor=TARGET_COLOR, markeredgecolor=TARGET_COLOR, markevery=[1],
+                              label="snapshot: body — target at that instant"))
     return handles
 
 
@@ -367,7 +379,8 @@ def trajectory_figure(result: SimResult, scenario: Scenario, index: int = 0, *, 
     _draw_world(ax, scenario)
     _draw_run(ax, run, scenario, snapshots, (xlim[1] - xlim[0]) / (72 * w))
     _setup_axes(ax, xlim, ylim)
-    fig.legend(handles=legend_handles(scenario), loc="outside lower center", ncols=4, fontsize=8.5, frameon=False)
+    fig.legend(handles=legend_handles(scenario, snapshots > 0), loc="outside lower center", ncols=4,
+               fontsize=8.5, frameon=False)
     _text_box(ax, run.metrics, "right")
     ax.set_title(title if title is not None else _default_title(run, scenario), fontsize=11)
     return fig
@@ -413,9 +426,8 @@ def comparison_figure(results: Sequence[SimResult], scenario: Scenario, labels: 
         _text_box(box, run.metrics, "inside")
     for ax in axes[1:]:
         ax.set_ylabel("")
-        ax.tick_params(labelleft=True)
-    fig.legend(handles=legend_handles(scenario), loc="outside lower center", ncols=min(7, 3 * n), fontsize=8.5,
-               frameon=False)
+    fig.legend(handles=legend_handles(scenario, snapshots > 0), loc="outside lower center",
+               ncols=min(7, 3 * n), fontsize=8.5, frameon=False)
     fig.suptitle(title if title is not None else scenario.name, fontsize=12)
     return fig
 
@@ -435,7 +447,8 @@ def gif_frames(length: int, every: int, max_frames: int = GIF_MAX_FRAMES) -> np.
     return frames
 
 
-def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: float = 20, every: int = 2) -> Path:
+def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: float = 20,
+             every: int = 2) -> Path:
     """Animate robot `index`: its body and heading, the target, and the trail coloured by mode.
 
     One frame every `every` controller ticks (subsampled further to at most `GIF_MAX_FRAMES` frames), played
@@ -458,16 +471,18 @@ def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: fl
     frames = gif_frames(len(run.t), int(every))
     radius = scenario.robot.radius
 
-    fig = Figure(figsize=GIF_SIZE, dpi=GIF_DPI, layout="constrained")
+    xlim, ylim = _limits([run], scenario)
+    w, h = _axes_size(xlim, ylim, *GIF_BOX)
+    fig = Figure(figsize=(w + 0.8, h + 1.2), dpi=GIF_DPI, layout="constrained")
     ax = fig.add_subplot()
     _draw_world(ax, scenario)
     tp = run.target_path
     ax.plot(tp[:, 0], tp[:, 1], linestyle=(0, (5, 3)), color=TARGET_COLOR, linewidth=1.0, alpha=0.6, zorder=2)
     ax.plot(*tp[-1], marker="s", markersize=9, markerfacecolor="none", markeredgecolor=TARGET_COLOR, zorder=2)
-    _setup_axes(ax, *_limits([run], scenario))
+    _setup_axes(ax, xlim, ylim)
     ax.set_title(f"{scenario.name}: {run.kind.upper()}-FLS", fontsize=10)
-    fig.legend(handles=[Line2D([], [], color=MODE_COLORS[m], linewidth=PATH_WIDTH, label=MODES[m]) for m in RUNNING],
-               loc="outside lower center", ncols=4, fontsize=8, frameon=False)
+    modes = [Line2D([], [], color=MODE_COLORS[m], linewidth=PATH_WIDTH, label=MODES[m]) for m in RUNNING]
+    fig.legend(handles=modes, loc="outside lower center", ncols=4, fontsize=8, frameon=False)
 
     trail = LineCollection([], linewidths=2.0, capstyle="round", zorder=3)
     ax.add_collection(trail, autolim=False)
@@ -476,8 +491,9 @@ def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: fl
     ax.add_patch(body)
     (heading,) = ax.plot([], [], color="black", linewidth=1.5, zorder=6)
     (target,) = ax.plot([], [], marker="o", markersize=6, color=TARGET_COLOR, linestyle="none", zorder=6)
-    clock = ax.text(0.02, 0.98, "", transform=ax.transAxes, ha="left", va="top", fontsize=8.5, family="monospace",
-                    zorder=9, bbox=dict(boxstyle="round,pad=0.3", facecolor="white", edgecolor="0.7", alpha=0.9))
+    clock = ax.text(0.02, 0.98, "", transform=ax.transAxes, ha="left", va="top", fontsize=8.5,
+                    family="monospace", zorder=9,
+                    bbox=dict(boxstyle="round,pad=0.3", facecolor="white", edgecolor="0.7", alpha=0.9))
     segments = np.stack([run.pose[:-1, :2], run.pose[1:, :2]], axis=1)
     colors = np.array([to_rgba(_color(m)) for m in run.mode[:-1]]).reshape(-1, 4)
 
@@ -495,7 +511,7 @@ def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: fl
         clock.set_text(f"t = {run.t[k]:6.2f} s\n{MODES[mode]}")
 
     draw(0)
-    fig.canvas.draw()  # settle the constrained layout once, then freeze it: every frame has the same size
+    fig.draw_without_rendering()  # settle the constrained layout once, then freeze it for every frame
     fig.set_layout_engine("none")
 
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".gif", dir=path.parent)

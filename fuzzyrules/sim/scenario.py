@@ -266,8 +266,9 @@ def loads_scenario(text: str, path: str = "<scenario>") -> Scenario:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         m = re.search(r"at line (\d+), column (\d+)", str(e))
-        span = Span.point(path, int(m[1]), int(m[2])) if m else None
-        raise ScenarioError([error(f"not valid TOML: {str(e).split(' (at line')[0]}", span, code="toml")],
+        lines = text.rstrip().split("\n")
+        span = Span.point(path, int(m[1]), int(m[2])) if m else Span.point(path, len(lines), len(lines[-1]) + 1)
+        raise ScenarioError([error(f"not valid TOML: {re.split(r' [(]at ', str(e))[0]}", span, code="toml")],
                             {path: text}) from None
     data.setdefault("name", Path(path).stem)
     try:
@@ -287,9 +288,11 @@ def _start_problems(s: Scenario, text: str, path: str) -> list[Diagnostic]:
     """The robot must start clear of every obstacle and inside the arena."""
     gap = float(clearance(Worlds.of(s.build_world(), 1), [s.robot.start])[0])
     if gap < s.robot.radius:
+        where = (_locate(text, path, ("robot", "start")) or _locate(text, path, ("world", "circles"))
+                 or _locate(text, path, ("world", "x")) or Span.point(path, 1, 1))
         return [error(f"robot.start: the robot (radius {s.robot.radius:g} mm) at {tuple(s.robot.start)} overlaps an "
-                      f"obstacle or the arena wall (clearance {gap:.1f} mm)", _locate(text, path, ("robot", "start")),
-                      "move the start or the obstacle", "scenario")]
+                      f"obstacle or the arena wall (clearance {gap:.1f} mm)", where, "move the start or the obstacle",
+                      "scenario")]
     return []
 
 
