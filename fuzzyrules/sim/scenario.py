@@ -37,7 +37,11 @@ SHIPPED_RULES = Path(__file__).resolve().parents[2] / "rules"
 
 
 class Rules(_Section):
-    """The `.rules` files (default: the shipped ones) and the names of the controller and system in them."""
+    """The `.rules` files and the names of the controller and system in them.
+
+    Without a path, a scenario uses `rules/<which>.rules` of the checkout it lives in (scenarios/../rules),
+    else the shipped files of the checkout the package runs from.
+    """
 
     attraction: str | None = None
     avoidance: str | None = None
@@ -212,9 +216,11 @@ class Scenario(_Section):
     def rules_path(self, which: Literal["attraction", "avoidance"]) -> Path:
         """A `.rules` path resolved against the scenario file (the shipped file when none is named)."""
         given = getattr(self.rules, which)
-        if given is None:
-            return SHIPPED_RULES / f"{which}.rules"
-        return (Path(self.source).parent / given).resolve()
+        if given is not None:
+            return (Path(self.source).parent / given).resolve()
+        # the rules/ beside the scenario's folder (a checkout), else the package's own checkout
+        beside = (Path(self.source).parent.parent / "rules" / f"{which}.rules").resolve()
+        return beside if beside.is_file() else SHIPPED_RULES / f"{which}.rules"
 
 
 # ---------------------------------------------------------------- loading
