@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges, reduce_norm
-from fuzzyrules.model.rules import AndExpr, NotExpr, OrExpr, Proposition, Rule
+from fuzzyrules.model.rules import AndExpr, NotExpr, Proposition, Rule
 
 Literal_ = tuple[str, tuple[str, ...], str]  # (variable, hedges, term)
 
@@ -33,6 +33,15 @@ def _literal(p: Proposition) -> Literal_:
     return (p.variable.name, p.hedges, p.term.name)
 
 
+def _compiled(expr, literals: dict[Literal_, int]) -> tuple:
+    """An expression as nested (op, argument) tuples over literal indices, walked at evaluation time."""
+    if isinstance(expr, Proposition):
+        return ("literal", literals[_literal(expr)])
+    if isinstance(expr, NotExpr):
+        return ("not", _compiled(expr.operand, literals))
+    return ("and" if isinstance(expr, AndExpr) else "or", [_compiled(e, literals) for e in expr.operands])
+
+
 @dataclass(frozen=True)
 class Antecedents:
     """The compiled antecedents of a controller's rules (input independent)."""
@@ -40,7 +49,7 @@ class Antecedents:
     literals: tuple[Literal_, ...]
     conjunction_rules: np.ndarray  # (R_c,) indices of rules that are pure conjunctions
     conjunction_index: np.ndarray  # (R_c, K) literal indices, padded with len(literals) (the ones column)
-    general_rules: tuple[tuple[int, object], ...]  # (rule index, expression) evaluated by walking
+    general_rules: tuple[tuple[int, tuple], ...]  # (rule index, compiled expression) evaluated by walking
     weights: np.ndarray  # (R,)
     t_norm: str
     s_norm: str
@@ -56,7 +65,7 @@ class Antecedents:
                 literals.setdefault(_literal(p), len(literals))
             parts = _conjuncts(rule.antecedent)
             if parts is None:
-                general.append((r, rule.antecedent))
+                general.append((r, _compiled(rule.antecedent, literals)))
             else:
                 conj.append(r)
                 index.append([literals[_literal(p)] for p in parts])
@@ -94,9 +103,8 @@ class Antecedents:
             w_lo[:, self.conjunction_rules] = reduce_norm(T_NORMS, self.t_norm, lower[:, idx], axis=2)
             if upper is not None:
                 w_hi[:, self.conjunction_rules] = reduce_norm(T_NORMS, self.t_norm, upper[:, idx], axis=2)
-        literal_of = {lit: j for j, lit in enumerate(self.literals)}
         for r, expr in self.general_rules:
-            lo, hi = self._walk(expr, lower, upper if upper is not None else lower, literal_of)
+            lo, hi = self._walk(expr, lower, upper if upper is not None else lower)
             w_lo[:, r] = lo
             if upper is not None:
                 w_hi[:, r] = hi
@@ -106,16 +114,15 @@ class Antecedents:
                 w_hi *= self.weights
         return w_lo, w_hi
 
-    def _walk(self, expr, lower, upper, literal_of):
-        if isinstance(expr, Proposition):
-            j = literal_of[_literal(expr)]
-            return lower[:, j], upper[:, j]
-        if isinstance(expr, NotExpr):
-            lo, hi = self._walk(expr.operand, lower, upper, literal_of)
+    def _walk(self, expr: tuple, lower, upper):
+        op, arg = expr
+        if op == "literal":
+            return lower[:, arg], upper[:, arg]
+        if op == "not":
+            lo, hi = self._walk(arg, lower, upper)
             return 1.0 - hi, 1.0 - lo
-        norm, name = (T_NORMS, self.t_norm) if isinstance(expr, AndExpr) else (S_NORMS, self.s_norm)
-        assert isinstance(expr, AndExpr | OrExpr)
-        parts = [self._walk(e, lower, upper, literal_of) for e in expr.operands]
+        norm, name = (T_NORMS, self.t_norm) if op == "and" else (S_NORMS, self.s_norm)
+        parts = [self._walk(e, lower, upper) for e in arg]
         lo, hi = parts[0]
         for p_lo, p_hi in parts[1:]:
             lo, hi = norm[name](lo, p_lo), norm[name](hi, p_hi)

@@ -7,20 +7,23 @@ to both T1 and IT2. Parameter names match the kernels in `fuzzyrules.compile.mem
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+from typing import Annotated, ClassVar, Literal, Union
 
 from pydantic import Field, field_validator
 
 from fuzzyrules.model.base import Node, invariant
 
 
-def _ordered(kind: str, names: str, values: list[float]) -> None:
+def _require_order(kind: str, names: str, values: list[float]) -> None:
     if any(b < a for a, b in zip(values, values[1:])):
         got = " ".join(f"{n}={v:g}" for n, v in zip(names.split(), values))
         raise ValueError(f"{kind} parameters must satisfy {' <= '.join(names.split())}, got {got}")
 
 
 class _Shape(Node):
+    ORDERED: ClassVar[tuple[str, ...]] = ()
+    """Parameters that must be non-decreasing (triangle a <= b <= c, ...)."""
+
     height: float = 1.0
 
     @field_validator("height")
@@ -29,6 +32,10 @@ class _Shape(Node):
         if not 0.0 < v <= 1.0:
             raise ValueError(f"height must lie in (0, 1], got {v:g}")
         return v
+
+    @invariant
+    def _check_order(self) -> None:
+        _require_order(self.kind, " ".join(self.ORDERED), [getattr(self, n) for n in self.ORDERED])
 
     @invariant
     def _finite(self) -> None:
@@ -45,27 +52,23 @@ class Triangle(_Shape):
     """mu(x) = height * max(0, min((x - a)/(b - a), (c - x)/(c - b)))."""
 
     kind: Literal["triangle"] = "triangle"
+    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b", "c")
     a: float
     b: float
     c: float
 
-    @invariant
-    def _order(self) -> None:
-        _ordered("triangle", "a b c", [self.a, self.b, self.c])
 
 
 class Trapezoid(_Shape):
     """mu(x) = height * max(0, min((x - a)/(b - a), 1, (d - x)/(d - c)))."""
 
     kind: Literal["trapezoid"] = "trapezoid"
+    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b", "c", "d")
     a: float
     b: float
     c: float
     d: float
 
-    @invariant
-    def _order(self) -> None:
-        _ordered("trapezoid", "a b c d", [self.a, self.b, self.c, self.d])
 
 
 class Gaussian(_Shape):
@@ -127,50 +130,42 @@ class ZShape(_Shape):
     """Spline-based Z shape (MATLAB zmf): 1 left of a, 0 right of b."""
 
     kind: Literal["zshape"] = "zshape"
+    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b")
     a: float
     b: float
 
-    @invariant
-    def _order(self) -> None:
-        _ordered("zshape", "a b", [self.a, self.b])
 
 
 class SShape(_Shape):
     """Spline-based S shape (MATLAB smf): 0 left of a, 1 right of b."""
 
     kind: Literal["sshape"] = "sshape"
+    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b")
     a: float
     b: float
 
-    @invariant
-    def _order(self) -> None:
-        _ordered("sshape", "a b", [self.a, self.b])
 
 
 class PiShape(_Shape):
     """MATLAB pimf: sshape(a, b) * zshape(c, d)."""
 
     kind: Literal["pishape"] = "pishape"
+    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b", "c", "d")
     a: float
     b: float
     c: float
     d: float
 
-    @invariant
-    def _order(self) -> None:
-        _ordered("pishape", "a b c d", [self.a, self.b, self.c, self.d])
 
 
 class Rectangle(_Shape):
     """mu(x) = height on [a, b], 0 elsewhere."""
 
     kind: Literal["rectangle"] = "rectangle"
+    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b")
     a: float
     b: float
 
-    @invariant
-    def _order(self) -> None:
-        _ordered("rectangle", "a b", [self.a, self.b])
 
 
 class Constant(Node):
