@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges, reduce_norm
+from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges
 from fuzzyrules.model.rules import AndExpr, NotExpr, Proposition, Rule
 
 Literal_ = tuple[str, tuple[str, ...], str]  # (variable, hedges, term)
@@ -96,13 +96,16 @@ class Antecedents:
         With `upper` None (T1) both returned arrays are the same object.
         """
         n = lower.shape[0]
-        w_lo = np.empty((n, self.n_rules))
-        w_hi = w_lo if upper is None else np.empty((n, self.n_rules))
-        if len(self.conjunction_rules):
-            idx = self.conjunction_index
-            w_lo[:, self.conjunction_rules] = reduce_norm(T_NORMS, self.t_norm, lower[:, idx], axis=2)
-            if upper is not None:
-                w_hi[:, self.conjunction_rules] = reduce_norm(T_NORMS, self.t_norm, upper[:, idx], axis=2)
+        if not self.general_rules:  # the common case (every table): no scatter into columns needed
+            w_lo = self._conjunctions(lower)
+            w_hi = w_lo if upper is None else self._conjunctions(upper)
+        else:
+            w_lo = np.empty((n, self.n_rules))
+            w_hi = w_lo if upper is None else np.empty((n, self.n_rules))
+            if len(self.conjunction_rules):
+                w_lo[:, self.conjunction_rules] = self._conjunctions(lower)
+                if upper is not None:
+                    w_hi[:, self.conjunction_rules] = self._conjunctions(upper)
         for r, expr in self.general_rules:
             lo, hi = self._walk(expr, lower, upper if upper is not None else lower)
             w_lo[:, r] = lo
@@ -113,6 +116,18 @@ class Antecedents:
             if upper is not None:
                 w_hi *= self.weights
         return w_lo, w_hi
+
+    def _conjunctions(self, literals: np.ndarray) -> np.ndarray:
+        """(N, R_c) t-norm of each conjunction's literals, folded one conjunct at a time.
+
+        Folding keeps the temporaries (N, R_c) instead of gathering an (N, R_c, K) block.
+        """
+        t_norm = T_NORMS[self.t_norm]
+        columns = self.conjunction_index.T  # (K, R_c)
+        out = literals[:, columns[0]]
+        for k in columns[1:]:
+            out = t_norm(out, literals[:, k])
+        return out
 
     def _walk(self, expr: tuple, lower, upper):
         op, arg = expr
