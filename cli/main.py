@@ -6,7 +6,6 @@ import csv
 import io
 import json
 import sys
-from enum import Enum
 from pathlib import Path
 from typing import Annotated
 
@@ -15,14 +14,15 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-# Recent typer vendors click, older typer depends on it: find click's usage-error base either way.
-ClickException = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
-Abort = typer.Abort
-
 import fuzzyrules
 from fuzzyrules.errors import FuzzyRulesError, error
 from fuzzyrules_cli import plot, render, simulate
 from fuzzyrules_cli.files import write_atomic
+from fuzzyrules_cli.options import Format, Kind, Reducer
+
+# Recent typer vendors click, older typer depends on it: find click's usage-error base either way.
+ClickException = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
+Abort = typer.Abort
 
 EXIT_OK = 0
 EXIT_INVALID_INPUT = 1
@@ -31,31 +31,13 @@ EXIT_INTERNAL = 3
 EXIT_INTERRUPTED = 130
 
 app = typer.Typer(
-    name="fuzzy", help="Fuzzy controllers written in .rules files: check them, evaluate them (T1 and IT2).",
+    name="fuzzy", help="Fuzzy controllers written in .rules files: check, evaluate (T1 and IT2), plot, "
+                       "and simulate the paper's robot.",
     context_settings={"help_option_names": ["-h", "--help"]}, no_args_is_help=True, add_completion=False,
     pretty_exceptions_enable=False,
 )
-
-
 plot.register(app)
 simulate.register(app)
-
-
-class Format(str, Enum):
-    text = "text"
-    json = "json"
-
-
-class Kind(str, Enum):
-    t1 = "t1"
-    it2 = "it2"
-
-
-class Reducer(str, Enum):
-    km = "km"
-    ekm = "ekm"
-    eiasc = "eiasc"
-    exhaustive = "exhaustive"
 
 
 def _console() -> Console:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-from enum import Enum
 from pathlib import Path
 from typing import Annotated
 
@@ -22,12 +21,8 @@ from fuzzyrules.sim.loop import Options, simulate
 from fuzzyrules.sim.result import MODES
 from fuzzyrules.sim.scenario import load_scenario
 from fuzzyrules_cli.files import write_atomic
+from fuzzyrules_cli.options import Kind
 from fuzzyrules_cli.render import diagnostic
-
-
-class Kind(str, Enum):
-    t1 = "t1"
-    it2 = "it2"
 
 
 def _fail(console: Console, e: FuzzyRulesError) -> None:
