@@ -36,8 +36,6 @@ app = typer.Typer(
     context_settings={"help_option_names": ["-h", "--help"]}, no_args_is_help=True, add_completion=False,
     pretty_exceptions_enable=False,
 )
-plot.register(app)
-simulate.register(app)
 
 
 def _console() -> Console:
@@ -179,6 +177,10 @@ def _write_batch(values, outputs, bounds, out: Path | None, fmt: Format) -> None
         sys.stdout.write(text)
     else:
         write_atomic(out, text)
+
+
+plot.register(app)
+simulate.register(app)
 
 
 def main() -> None:
