@@ -1,10 +1,11 @@
 """Rule antecedents -> firing strengths (T1) or firing intervals (IT2, eq. 3), batch-first.
 
-Every distinct `variable is [hedges] term` of a controller is a *literal*: one column of a literal
-matrix L of shape (N, n_literals + 1) whose last column is all ones. A rule that is a plain
-conjunction (the common case, and every table cell) is a row of literal indices padded with the
-ones column, so all such rules fire in one gather-and-reduce: w = T_k L[:, idx[r, k]]. Rules with
-`or` or a negated sub-expression are evaluated by walking their expression.
+Every distinct `variable is [hedges] term` of a controller is a *literal*: one row of a literal
+matrix L of shape (n_literals + 1, N) whose last row is all ones. A rule that is a plain conjunction
+(the common case, and every table cell) is a list of literal indices padded with the ones row, so all
+such rules fire together: w = T_k L[idx[r, k]], one contiguous row gather per conjunct. Firing arrays
+are (R, N): rules first, the batch contiguous. Rules with `or` or a negated sub-expression are
+evaluated by walking their (pre-compiled) expression.
 """
 
 from __future__ import annotations
@@ -79,60 +80,60 @@ class Antecedents:
         )
 
     def literal_matrix(self, memberships: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]], n: int):
-        """(N, n_literals + 1) lower and upper literal matrices from term memberships (N,) per (var, term)."""
-        lower = np.empty((n, len(self.literals) + 1))
+        """(n_literals + 1, N) lower and upper literal matrices from term memberships (N,) per (var, term)."""
+        lower = np.empty((len(self.literals) + 1, n))
         upper = np.empty_like(lower)
-        lower[:, -1] = upper[:, -1] = 1.0
+        lower[-1] = upper[-1] = 1.0
         for j, (var, hedges, term) in enumerate(self.literals):
             lo, hi = memberships[(var, term)]
             if hedges:
                 lo, hi = apply_hedges(hedges, lo, hi)
-            lower[:, j], upper[:, j] = lo, hi
+            lower[j], upper[j] = lo, hi
         return lower, upper
 
     def fire(self, lower: np.ndarray, upper: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """Firing intervals (N, R): w_lo = T_k mu_lo, w_hi = T_k mu_hi (eq. 3), times the rule weights.
+        """Firing intervals (R, N): w_lo = T_k mu_lo, w_hi = T_k mu_hi (eq. 3), times the rule weights.
 
         With `upper` None (T1) both returned arrays are the same object.
         """
-        n = lower.shape[0]
+        n = lower.shape[1]
         if not self.general_rules:  # the common case (every table): no scatter into columns needed
             w_lo = self._conjunctions(lower)
             w_hi = w_lo if upper is None else self._conjunctions(upper)
         else:
-            w_lo = np.empty((n, self.n_rules))
-            w_hi = w_lo if upper is None else np.empty((n, self.n_rules))
+            w_lo = np.empty((self.n_rules, n))
+            w_hi = w_lo if upper is None else np.empty((self.n_rules, n))
             if len(self.conjunction_rules):
-                w_lo[:, self.conjunction_rules] = self._conjunctions(lower)
+                w_lo[self.conjunction_rules] = self._conjunctions(lower)
                 if upper is not None:
-                    w_hi[:, self.conjunction_rules] = self._conjunctions(upper)
+                    w_hi[self.conjunction_rules] = self._conjunctions(upper)
         for r, expr in self.general_rules:
             lo, hi = self._walk(expr, lower, upper if upper is not None else lower)
-            w_lo[:, r] = lo
+            w_lo[r] = lo
             if upper is not None:
-                w_hi[:, r] = hi
+                w_hi[r] = hi
         if np.any(self.weights != 1.0):
-            w_lo *= self.weights
+            w_lo *= self.weights[:, None]
             if upper is not None:
-                w_hi *= self.weights
+                w_hi *= self.weights[:, None]
         return w_lo, w_hi
 
     def _conjunctions(self, literals: np.ndarray) -> np.ndarray:
-        """(N, R_c) t-norm of each conjunction's literals, folded one conjunct at a time.
+        """(R_c, N) t-norm of each conjunction's literals, folded one conjunct at a time.
 
-        Folding keeps the temporaries (N, R_c) instead of gathering an (N, R_c, K) block.
+        Folding keeps the temporaries (R_c, N) instead of gathering an (R_c, K, N) block.
         """
         t_norm = T_NORMS[self.t_norm]
-        columns = self.conjunction_index.T  # (K, R_c)
-        out = literals[:, columns[0]]
-        for k in columns[1:]:
-            out = t_norm(out, literals[:, k])
+        conjuncts = self.conjunction_index.T  # (K, R_c)
+        out = literals[conjuncts[0]]
+        for k in conjuncts[1:]:
+            out = t_norm(out, literals[k])
         return out
 
     def _walk(self, expr: tuple, lower, upper):
         op, arg = expr
         if op == "literal":
-            return lower[:, arg], upper[:, arg]
+            return lower[arg], upper[arg]
         if op == "not":
             lo, hi = self._walk(arg, lower, upper)
             return 1.0 - hi, 1.0 - lo

@@ -207,13 +207,13 @@ class ControllerEvaluator:
     def _group(plan: OutputPlan, w: np.ndarray) -> np.ndarray:
         """(N, K) firing summed over the rules sharing each consequent (exact for centre of sets).
 
-        A segment sum rather than a matrix product: BLAS would sum in a batch-size dependent order, and a
-        batch must give the same bits as its rows evaluated one by one.
+        `w` is (R, N). A segment sum rather than a matrix product: BLAS would sum in a batch-size
+        dependent order, and a batch must give the same bits as its rows evaluated one by one.
         """
-        f = np.zeros((w.shape[0], len(plan.terms)))
+        f = np.zeros((len(plan.terms), w.shape[1]))
         if plan.rule_order.size:
-            f[:, plan.group_terms] = np.add.reduceat(w[:, plan.rule_order], plan.group_starts, axis=1)
-        return f
+            f[plan.group_terms] = np.add.reduceat(w[plan.rule_order], plan.group_starts, axis=0)
+        return np.ascontiguousarray(f.T)
 
     def _reduce(self, plan: OutputPlan, w_lo: np.ndarray, w_hi: np.ndarray):
         """(y_l, y_r, fired) for one output; rows where nothing fired are nan here."""
@@ -237,7 +237,7 @@ class ControllerEvaluator:
         impl, agg = T_NORMS[self.implication], self.aggregation
         used = plan.rule_term >= 0
         term_of = plan.rule_term[used]
-        n, k, p = w_lo.shape[0], int(used.sum()), plan.x.size
+        n, k, p = w_lo.shape[1], int(used.sum()), plan.x.size
         chunk = max(1, CHUNK_ELEMENTS // max(1, k * p))
         y_l, y_r = np.full(n, np.nan), np.full(n, np.nan)
         fired = np.zeros(n, dtype=bool)
@@ -245,7 +245,7 @@ class ControllerEvaluator:
             rows = slice(start, start + chunk)
             sets = []
             for w, mf in ((w_lo, plan.mf_lo), (w_hi, plan.mf_hi)) if self.interval else ((w_lo, plan.mf_lo),):
-                clipped = impl(w[rows][:, used][:, :, None], mf[term_of][None, :, :])
+                clipped = impl(w[used][:, rows].T[:, :, None], mf[term_of][None, :, :])
                 sets.append(reduce_norm(S_NORMS, agg, clipped, axis=1) if k else np.zeros((clipped.shape[0], p)))
             mass = sets[-1].sum(axis=1)
             ok = mass > 0
@@ -301,7 +301,7 @@ class ControllerEvaluator:
         grouped: dict[str, dict[str, tuple[float, float]]] = {}
         for (var, term), (lo, hi) in memberships.items():
             grouped.setdefault(var, {})[term] = (float(lo[0]), float(hi[0]))
-        rules = tuple((r, render_rule(rule), float(w_lo[0, r]), float(w_hi[0, r])) for r, rule in enumerate(self.rules))
+        rules = tuple((r, render_rule(rule), float(w_lo[r, 0]), float(w_hi[r, 0])) for r, rule in enumerate(self.rules))
         outputs = {}
         for plan in self._plans:
             y_l, y_r, fired, detail = results[plan.name]
