@@ -162,14 +162,14 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             break
         phase = np.isin(mode, (TRACK, APPROACH)).astype(int)
         speed = np.abs(v_r + v_l) / 2
-        for _ in range(substeps):
+        for step in range(substeps):
             pose = np.where(moving[:, None], step_exact(pose, v_r, v_l, c.dt, body.wheel_base), pose)
             np.add.at(path, (np.arange(n), phase), np.where(moving, speed * c.dt, 0.0))
             gap = clearance(worlds, pose[:, :2]) - body.radius
             min_clearance = np.minimum(min_clearance, np.where(moving, gap, np.inf))
             hit = moving & (gap < 0)
             mode = np.where(hit, COLLIDED, mode)
-            finished_at = np.where(hit & np.isnan(finished_at), t, finished_at)
+            finished_at = np.where(hit & np.isnan(finished_at), t + (step + 1) * c.dt, finished_at)
             moving &= ~hit
         if progress is not None:
             progress(min(t + c.period, c.t_max), c.t_max)

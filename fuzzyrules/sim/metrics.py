@@ -51,6 +51,7 @@ def compute_metrics(result: SimResult, path: np.ndarray, min_clearance: np.ndarr
             "time_to_capture": capture_time,
             "captured_while_moving": capture_time is not None and capture_time < float(target_stops[i]),
             "time_to_finish": _nan(finished_at[i]) if final == DONE else None,
+            "time_of_collision": _nan(finished_at[i]) if final == COLLIDED else None,
             "min_clearance": _nan(min_clearance[i]),
             "tracking_rmse": float(np.sqrt(np.mean(error[tracking] ** 2))) if tracking.any() else None,
             "tracking_error_after_settle": float(error[settled].max()) if settled.any() else None,
