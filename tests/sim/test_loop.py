@@ -84,3 +84,26 @@ def test_it2_without_footprint_gives_the_t1_trajectory(scenarios):
     t1 = simulate([scenarios[2]], [1], Options(kind="t1", sensor_noise=10.0))
     it2 = simulate([scenarios[2]], [1], Options(kind="it2", fou_scale=0.0, sensor_noise=10.0))
     assert np.array_equal(t1.pose, it2.pose) and np.array_equal(t1.mode, it2.mode)
+
+
+def test_a_collision_stops_the_robot_and_is_reported():
+    from fuzzyrules.sim.scenario import loads_scenario
+
+    text = """name = "wall-ahead"
+[robot]
+heading = 0.0
+[target]
+kind = "line"
+start = [300.0, 0.0]
+end = [400.0, 0.0]
+[world]
+circles = [[45.0, 0.0, 8.0]]   # 2 mm from the body at the start, dead ahead
+"""
+    s = loads_scenario(text, str(ROOT / "scenarios" / "inline.toml"))
+    result = simulate([s], [0], Options(kind="t1"))
+    m = result.metrics[0]
+    assert m["outcome"] == "collided" and m["collision"] and not m["success"]
+    assert 0 < m["time_of_collision"] < 1.0 and m["min_clearance"] < 0
+    after = result.pose[~result.active[:, 0], 0]  # ticks logged after the collision: the robot stays put
+    assert len(after) >= 1 and np.all(after == after[0])
+    assert np.hypot(*(after[0, :2] - [45.0, 0.0])) < 8.0 + 35.0  # the body overlaps the disc
