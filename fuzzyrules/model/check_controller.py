@@ -1,0 +1,370 @@
+"""Checks of one controller: variables, terms and footprints, rules and tables, defaults, coverage."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fuzzyrules.compile.membership import KERNELS, peak, support
+from fuzzyrules.errors import Diagnostic, error, warning
+from fuzzyrules.model import coverage
+from fuzzyrules.model.controller import Controller
+from fuzzyrules.model.rules import NotExpr, Proposition, Rule, RulesBlock, RuleTable
+from fuzzyrules.model.variables import Variable
+from fuzzyrules.model.wording import Out, duplicates, known, line
+from fuzzyrules.suggest import did_you_mean
+
+
+def check_controller(c: Controller) -> Out:
+    """Every problem of one controller."""
+    variables = (*c.inputs, *c.outputs)
+    out = duplicates(((v.name, v.span) for v in variables), "variable", f" in controller '{c.name}'")
+    seen: set = set()
+    for v in variables:
+        key = tuple(t.span for t in v.terms)
+        if v.lo == v.hi:
+            out.append(warning(f"universe of '{v.name}' has zero width: [{v.lo:g}, {v.hi:g}]", v.span,
+                               "give the universe as [lo, hi] with lo < hi", "universe"))
+        if key not in seen:  # variables declared together share their terms: check those once
+            seen.add(key)
+            out += duplicates(((t.name, t.span) for t in v.terms), "term", f" in variable '{v.name}'")
+            out += _terms(c, v)
+    for source in c.body:
+        out += _rules_block(c, source) if isinstance(source, RulesBlock) else _table(c, source)
+    out += _assigned(c) + _defaults(c) + _unused(c) + _repeated_rules(c)
+    return out + _coverage(c)
+
+
+def _terms(c: Controller, v: Variable) -> Out:
+    """Problems of the terms of one variable: crisp values, footprints, placement in the universe."""
+    out: Out = []
+    for t in v.terms:
+        if t.shape.kind == "constant":
+            out += _crisp(c, v, t)
+            continue
+        if not coverage.evaluable(t.shape):
+            continue
+        out += _fou(t, v)
+        if v.lo <= v.hi:
+            out += _placement(t, v)
+    return out
+
+
+def _crisp(c: Controller, v: Variable, t) -> Out:
+    """A crisp input term (error), a crisp term under centroid (error), a value outside the universe."""
+    if not math.isfinite(t.shape.value):  # an unknown shape name, already reported
+        return []
+    if v.role == "input":
+        return [error(f"input term '{t.name}' of '{v.name}' is crisp: input terms need a membership function",
+                      t.span, f"give it a shape, e.g. {t.name} = triangle(a, b, c)", "crisp-input")]
+    out: Out = []
+    if c.settings.defuzzifier == "centroid":
+        out.append(error(f"'defuzzify centroid' needs membership functions, but term '{t.name}' of output "
+                         f"'{v.name}' is crisp", t.span,
+                         "use 'defuzzify cos' or give the term a shape such as triangle(a, b, c)",
+                         "centroid"))
+    value = t.shape.value
+    if math.isfinite(value) and v.lo <= v.hi and not v.lo <= value <= v.hi:
+        out.append(warning(f"value {value:g} of term '{t.name}' lies outside the universe "
+                           f"[{v.lo:g}, {v.hi:g}] of '{v.name}'", t.span,
+                           "move the value inside the universe or widen it", "peak"))
+    return out
+
+
+def _placement(t, v: Variable) -> Out:
+    """A term never positive on its universe (error), or whose peak lies outside it (warning)."""
+    kind, params = t.shape.kind, t.shape.params()
+    if not coverage.positive_on(t.shape, v.lo, v.hi):
+        lo, hi = support(kind, params)
+        return [error(f"term '{t.name}' of '{v.name}' is 0 everywhere on its universe [{v.lo:g}, {v.hi:g}] "
+                      f"(support [{lo:g}, {hi:g}])", t.span,
+                      "move the term inside the universe or widen the universe", "support")]
+    core = {"trapezoid": ("b", "c"), "pishape": ("b", "c"), "rectangle": ("a", "b")}.get(kind)
+    if core is not None:
+        lo, hi = params[core[0]], params[core[1]]
+    elif kind == "gaussian2" and params["mean1"] <= params["mean2"]:
+        lo, hi = params["mean1"], params["mean2"]
+    else:
+        lo = hi = peak(kind, params)
+    if not (math.isfinite(lo) and math.isfinite(hi)) or (hi >= v.lo and lo <= v.hi):
+        return []
+    where = f"x={lo:g}" if lo == hi else f"[{lo:g}, {hi:g}]"
+    return [warning(f"peak of term '{t.name}' ({where}) lies outside the universe [{v.lo:g}, {v.hi:g}] of "
+                    f"'{v.name}'", t.span, "the term never reaches its full membership; move its peak inside",
+                    "peak")]
+
+
+def _fou(t, v: Variable) -> Out:
+    """A footprint that does not fit its shape, or whose interval misses the nominal parameter."""
+    f, s = t.fou, t.shape
+    if f is None or f.kind in ("interval", "lower"):
+        return []
+    if f.kind in ("sigma", "mean") and s.kind != "gaussian":
+        return [error(f"'fou {f.kind}' needs a gaussian term, but term '{t.name}' is a {s.kind}", f.span,
+                      "use 'fou width x[lo, hi]' for a triangle or trapezoid, "
+                      "or 'fou lower SHAPE upper SHAPE'", "fou")]
+    if f.kind == "width" and s.kind not in ("triangle", "trapezoid"):
+        return [error(f"'fou width' needs a triangle or trapezoid term, but term '{t.name}' is a {s.kind}",
+                      f.span, "use 'fou sigma [lo, hi]' or 'fou mean [lo, hi]' for a gaussian, or "
+                      "'fou lower SHAPE upper SHAPE'", "fou")]
+    given = f"[{f.lo:g}, {f.hi:g}]" if f.kind != "explicit" else ""
+    if f.kind != "explicit" and not f.lo <= f.hi:  # an inverted interval, already reported
+        return []
+    if f.kind != "explicit" and not (math.isfinite(f.lo) and math.isfinite(f.hi)):
+        return [error(f"{f.kind} interval {given} of term '{t.name}' must be finite", f.span, code="fou")]
+    if f.kind == "sigma" and f.lo <= 0:
+        return [error(f"sigma interval {given} of term '{t.name}' must have lo > 0", f.span, code="fou")]
+    if f.kind == "sigma" and not f.lo <= s.sigma <= f.hi:
+        return [error(f"sigma interval {given} of term '{t.name}' must contain its nominal sigma {s.sigma:g}",
+                      f.span, f"e.g. fou sigma [{0.8 * s.sigma:g}, {1.2 * s.sigma:g}]", "fou")]
+    if f.kind == "mean" and not f.lo <= s.mean <= f.hi:
+        return [error(f"mean interval {given} of term '{t.name}' must contain its nominal mean {s.mean:g}",
+                      f.span, code="fou")]
+    if f.kind == "width" and not 0 < f.lo <= 1 <= f.hi:
+        return [error(f"width factors x{given} of term '{t.name}' must satisfy 0 < lo <= 1 <= hi", f.span,
+                      "e.g. fou width x[0.8, 1.2]", "fou")]
+    return _explicit(t, v) if f.kind == "explicit" else []
+
+
+def _explicit(t, v: Variable) -> Out:
+    """An explicit pair: lower must lie under upper; the nominal shape should lie between them."""
+    f = t.fou
+    shapes = (t.shape, f.lower, f.upper)
+    if not all(coverage.evaluable(s) for s in shapes):
+        return []
+    params = [p for s in shapes for k, p in s.params().items() if k != "height"]
+    lo, hi = (v.lo, v.hi) if math.isfinite(v.lo) and math.isfinite(v.hi) and v.lo <= v.hi else (
+        min(params) - 10.0, max(params) + 10.0)
+    xs = np.unique(np.concatenate([np.linspace(lo, hi, 2001), [p for p in params if lo <= p <= hi]]))
+    nom, low, up = (KERNELS[s.kind](xs, **s.params()) for s in shapes)
+    bad = np.nonzero(low > up + 1e-12)[0]
+    if bad.size:
+        i = bad[0]
+        return [error(f"lower membership of term '{t.name}' exceeds its upper at x={xs[i]:g} "
+                      f"({low[i]:.3g} > {up[i]:.3g})", f.span,
+                      "the lower shape must lie under the upper shape everywhere", "fou")]
+    out = np.nonzero((nom > up + 1e-12) | (nom < low - 1e-12))[0]
+    if out.size:
+        i = out[0]
+        return [warning(f"nominal shape of term '{t.name}' leaves its footprint at x={xs[i]:g} (lower "
+                        f"{low[i]:.3g}, nominal {nom[i]:.3g}, upper {up[i]:.3g})", t.shape.span or t.span,
+                        "make the lower shape lie under the nominal one and the upper shape over it", "fou")]
+    return []
+
+
+# ---------------------------------------------------------------- rules and tables
+
+
+def _input(c: Controller, ref, where: str) -> tuple[Variable | None, Out]:
+    """Resolve a variable used in a condition (or as a table axis)."""
+    var = c.variable(ref.name)
+    inputs = c.input_names
+    if var is None:
+        return None, [error(f"unknown variable '{ref.name}'{where} (known inputs: {known(inputs)})", ref.span,
+                            did_you_mean(ref.name, inputs), "unknown-variable")]
+    if var.role != "input":
+        return None, [error(f"output '{ref.name}' cannot be used in a condition{where} (known inputs: "
+                            f"{known(inputs)})", ref.span, "conditions test inputs; outputs go after 'then'",
+                            "output-in-condition")]
+    return var, []
+
+
+def _output(c: Controller, ref, where: str) -> tuple[Variable | None, Out]:
+    """Resolve a variable assigned by a consequent (or a table output)."""
+    var = c.variable(ref.name)
+    outputs = c.output_names
+    if var is None:
+        return None, [error(f"unknown output '{ref.name}'{where} (known: {known(outputs)})", ref.span,
+                            did_you_mean(ref.name, outputs), "unknown-variable")]
+    if var.role != "output":
+        return None, [error(f"input '{ref.name}' cannot be assigned by a rule{where} (known outputs: "
+                            f"{known(outputs)})", ref.span, "consequents set outputs; inputs go after 'if'",
+                            "input-in-consequent")]
+    return var, []
+
+
+def _term(var: Variable | None, ref) -> Out:
+    """An unknown term of a resolved variable."""
+    if var is None or var.term(ref.name) is not None:
+        return []
+    return [error(f"unknown term '{ref.name}' for variable '{var.name}' (known: {known(var.term_names)})",
+                  ref.span, did_you_mean(ref.name, var.term_names), "unknown-term")]
+
+
+def _rules_block(c: Controller, block: RulesBlock) -> Out:
+    """Names in `if ... then ...` rules, and outputs assigned twice by one rule."""
+    out: Out = []
+    for rule in block.rules:
+        for p in rule.propositions():
+            var, problems = _input(c, p.variable, "")
+            out += problems + _term(var, p.term)
+        assigned: set[str] = set()
+        for a in rule.consequents:
+            var, problems = _output(c, a.variable, "")
+            out += problems + _term(var, a.term)
+            if a.variable.name in assigned:
+                out.append(error(f"rule assigns output '{a.variable.name}' twice", a.variable.span,
+                                 "keep one assignment per output", "double-assignment"))
+            assigned.add(a.variable.name)
+    return out
+
+
+def _table(c: Controller, table: RuleTable) -> Out:
+    """The roles of a table's axes and outputs, and the terms of its header, row labels and cells."""
+    rows, out = _input(c, table.row_variable, " for the table rows")
+    cols, problems = _input(c, table.column_variable, " for the table columns")
+    out += problems
+    outputs = []
+    for ref in table.outputs:
+        var, problems = _output(c, ref, " in the table")
+        out += problems
+        outputs.append(var)
+    out += duplicates(((o.name, o.span) for o in table.outputs), "table output")
+    if table.condition is not None:
+        for p in Rule(antecedent=table.condition, consequents=()).propositions():
+            var, problems = _input(c, p.variable, " in the table condition")
+            out += problems + _term(var, p.term)
+    for col in table.columns:
+        out += _term(cols, col) if col.name.isidentifier() else []  # a bad header cell is already reported
+    for row in table.rows:
+        out += _term(rows, row.label)
+        for cell in row.cells:
+            for var, ref in zip(outputs, cell, strict=False):
+                out += _term(var, ref)
+    return out
+
+
+def _assigned(c: Controller) -> Out:
+    """Outputs that no rule assigns."""
+    assigned = {a.variable.name for r in c.rules() for a in r.consequents}
+    return [error(f"no rule assigns output '{v.name}' of controller '{c.name}'", v.span,
+                  f"add a rule 'if ... then {v.name} is TERM', or remove the output", "unassigned")
+            for v in c.outputs if v.name not in assigned]
+
+
+def _defaults(c: Controller) -> Out:
+    """`when no rule fires` defaults: unknown, repeated or missing outputs."""
+    if c.no_fire.kind != "default":
+        return []
+    out: Out = []
+    given: dict[str, object] = {}
+    for d in c.no_fire.values:
+        name = d.variable.name
+        if name not in c.output_names:
+            role = "an input, not an output" if name in c.input_names else "not an output"
+            out.append(error(f"unknown output '{name}' in 'when no rule fires': '{name}' is {role} (known: "
+                             f"{known(c.output_names)})", d.variable.span, did_you_mean(name, c.output_names),
+                             "unknown-variable"))
+        elif name in given:
+            out.append(error(f"default of output '{name}' is given twice", d.variable.span,
+                             f"first given at {line(given[name])}", "duplicate"))
+        given.setdefault(name, d.variable.span)
+    missing = [o for o in c.output_names if o not in given]
+    if missing:
+        out.append(error(f"'when no rule fires' gives no default for output(s) {', '.join(missing)}",
+                         c.no_fire.span, f"add {', '.join(f'{m} = VALUE' for m in missing)}", "no-fire"))
+    return out
+
+
+def _unused(c: Controller) -> Out:
+    """Inputs no condition tests; input and output terms no rule names (terms shared by variables declared
+    together count as used when any of those variables uses them)."""
+    used: set[tuple[str, str]] = set()
+    for r in c.rules():
+        used |= {(p.variable.name, p.term.name) for p in r.propositions()}
+        used |= {(a.variable.name, a.term.name) for a in r.consequents}
+    used_vars = {p.variable.name for r in c.rules() for p in r.propositions()}
+    out: Out = []
+    for v in c.inputs:
+        if v.name not in used_vars:
+            out.append(warning(f"input '{v.name}' of controller '{c.name}' is not used by any rule", v.span,
+                               "use it in a rule or remove it", "unused"))
+    owners: dict[object, list[tuple[Variable, object]]] = {}
+    for v in (*c.inputs, *c.outputs):
+        if v.role == "output" or v.name in used_vars:
+            for t in v.terms:
+                owners.setdefault((v.role, t.span, t.name), []).append((v, t))
+    for (role, span, name), pairs in owners.items():
+        if not any((v.name, name) in used for v, _ in pairs):
+            names = ", ".join(f"'{v.name}'" for v, _ in pairs[:3]) + (", ..." if len(pairs) > 3 else "")
+            plural = "s" if len(pairs) > 1 else ""
+            out.append(warning(f"term '{name}' of {role}{plural} {names} is never used by a rule", span,
+                               "use it in a rule or remove it", "unused"))
+    return out
+
+
+def _key(e) -> tuple:
+    """The structure of an antecedent, with the operands of and/or sorted and flattened."""
+    if isinstance(e, Proposition):
+        return ("is", e.variable.name, e.hedges, e.term.name)
+    if isinstance(e, NotExpr):
+        return ("not", _key(e.operand))
+    flat = []
+    for o in e.operands:
+        k = _key(o)
+        flat += list(k[1]) if k[0] == e.kind else [k]
+    return (e.kind, tuple(sorted(flat, key=repr)))
+
+
+def _repeated_rules(c: Controller) -> Out:
+    """Warnings at a rule with the same condition as an earlier one: duplicate, or contradicting it."""
+    out: Out = []
+    earlier: dict[tuple, list[Rule]] = {}
+    for rule in c.rules():
+        mine = {a.variable.name: a.term.name for a in rule.consequents}
+        for first in earlier.get(_key(rule.antecedent), []):
+            theirs = {a.variable.name: a.term.name for a in first.consequents}
+            at = line(first.span)
+            if theirs == mine:
+                out.append(warning(f"duplicate rule in controller '{c.name}': same condition and "
+                                   f"consequents as the rule at {at}", rule.span,
+                                   f"the earlier rule is at {at}; remove one", "duplicate-rule"))
+                break
+            clash = [o for o in mine if o in theirs and mine[o] != theirs[o]]
+            if clash:
+                o = clash[0]
+                out.append(warning(f"rule contradicts the rule at {at}: same condition, but '{o}' is "
+                                   f"'{mine[o]}' here and '{theirs[o]}' there", rule.span,
+                                   f"the earlier rule is at {at}; merge them or change one condition",
+                                   "contradiction"))
+                break
+        earlier.setdefault(_key(rule.antecedent), []).append(rule)
+    return out
+
+
+# ---------------------------------------------------------------- coverage
+
+
+def _coverage(c: Controller) -> Out:
+    """The coverage findings (see `coverage.analyze`): at most five per kind, then a count."""
+    result = coverage.analyze(c)
+    out: Out = [Diagnostic("note", n, c.span, None, "coverage") for n in result.notes]
+    defaults = c.no_fire.kind == "default"
+    for kind, output in dict.fromkeys((r.kind, r.output) for r in result.regions):
+        regions = result.of_kind(kind, output)
+        for region in regions[:5]:
+            out.append(_region_diagnostic(c, region, defaults))
+        more = len(regions) - 5
+        if more > 0:
+            plus = "at least " if result.truncated else ""
+            message = f"and {plus}{more} more such regions in controller '{c.name}'"
+            out.append(Diagnostic("note", message, c.span, None, "coverage"))
+    return out
+
+
+def _region_diagnostic(c: Controller, region: coverage.Region, defaults: bool) -> Diagnostic:
+    """A warning at the controller's name; a note when `when no rule fires` defaults cover the region."""
+    where = region.describe()
+    if region.kind == "upper-only":
+        return warning(f"only upper firing in controller '{c.name}' for {where}: some rule's upper firing "
+                       "is > 0 but every rule's lower firing is 0", c.span,
+                       "widen the lower membership functions there, or add rules for that region",
+                       "coverage")
+    what = "no rule fires" if region.kind == "no-fire" else f"no rule for output '{region.output}' fires"
+    message = f"{what} in controller '{c.name}' for {where}"
+    if defaults:
+        hint = "the 'when no rule fires' defaults apply there"
+        return Diagnostic("note", message, c.span, hint, "coverage")
+    hint = "add rules for that region, or a 'when no rule fires' default"
+    return warning(message, c.span, hint, "coverage")
