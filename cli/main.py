@@ -128,6 +128,8 @@ def evaluate(
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Write the CSV results here (atomically).")] = None,
     explain: Annotated[bool, typer.Option("--explain", help="Print memberships, firings and reductions.")] = False,
     fmt: Annotated[Format, typer.Option("--format", help="text or json.")] = Format.text,
+    clamp: Annotated[bool, typer.Option("--clamp/--no-clamp", help="Clamp inputs to their universes "
+                                        "(else a value outside is an error).")] = True,
 ) -> None:
     """Evaluate a controller or system at one point (--input) or at every row of a CSV (--csv)."""
     console = _console()
@@ -137,7 +139,7 @@ def evaluate(
     try:
         document = fuzzyrules.load(file)
         ev = fuzzyrules.compile(document, controller, kind.value, reducer=reducer.value if reducer else None,
-                                fou_scale=fou_scale)
+                                fou_scale=fou_scale, clamp=clamp)
         values = _read_csv(csv_path) if csv_path is not None else point
         outputs = ev.evaluate(values)
         bounds = ev.evaluate_interval(values) if kind is Kind.it2 and hasattr(ev, "evaluate_interval") else {}

@@ -177,3 +177,11 @@ def test_installed_console_script_never_shows_a_traceback(tmp_path):
     assert f"{bad}:2:21: error: syntax error: a rule needs 'then'" in proc.stdout
     usage = subprocess.run([*cmd, "eval", str(bad), "-i", "x"], capture_output=True, text=True)
     assert usage.returncode == 2 and "Traceback" not in usage.stderr
+
+
+def test_eval_clamps_by_default_and_refuses_with_no_clamp():
+    clamped = run("eval", TIPPER, "-i", "service=12", "-i", "food=1", "--format", "json")
+    at_bound = run("eval", TIPPER, "-i", "service=10", "-i", "food=1", "--format", "json")
+    assert json.loads(clamped.output)["outputs"] == json.loads(at_bound.output)["outputs"]
+    refused = run("eval", TIPPER, "-i", "service=12", "-i", "food=1", "--no-clamp")
+    assert refused.exit_code == 1 and "outside its universe [0, 10]" in refused.output
