@@ -254,7 +254,10 @@ class _Build:
         for ref in self.names(names_tree):
             var = self.make(Variable, tree, name=ref.name, role=role, lo=lo, hi=hi, unit=unit_text, terms=terms)
             out.append(var.model_copy(update={"span": ref.span}))
-        if lo > hi:
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            self.err(f"universe of '{out[0].name}' must be finite, got [{lo:g}, {hi:g}]", universe,
+                     "centroids, clamping and coverage need finite bounds", code="universe")
+        elif lo > hi:
             self.err(f"universe of '{out[0].name}' is empty: lo={lo:g} > hi={hi:g}", universe,
                      "write the universe as [lo, hi] with lo < hi", code="universe")
         return out

@@ -431,4 +431,5 @@ def test_unbounded_universes():
     assert regions(text) == ["x=1.5 (region x in [1, 2])"]
     result = analyze(controller(text))
     assert all(np.isfinite(list(r.example.values())).all() for r in result.regions)
-    assert [d.severity for d in read_text(text, "t.rules").diagnostics] == ["warning"]
+    # an unbounded universe is itself an error (centroids and clamping need bounds); coverage still runs
+    assert sorted(d.severity for d in read_text(text, "t.rules").diagnostics) == ["error", "warning"]

@@ -26,10 +26,10 @@ TIPPER = CASES_DIR / "tipper.rules"
 HIERARCHY = CASES_DIR / "hierarchy.rules"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
-# Every shape and FOU kind, an unbounded universe, a Mamdani output with a footprint, three inputs.
+# Every shape and FOU kind, a Mamdani output with a footprint, three inputs.
 EXOTIC = """controller exotic {
     defuzzify centroid(resolution: 100)
-    input x in [-inf, inf] {
+    input x in [-2, 8] {
         lo = zshape(0, 2)
         mid = gaussian(3, 1) fou mean [2.5, 3.5]
         hi = sshape(4, 6) fou lower scale 0.8 lag 0.2
@@ -157,7 +157,7 @@ def test_t1_only_variables_have_no_footprint():
     assert ax.get_xlabel() == "tip [%]" and len(by_gid(ax, "nominal:")) == 3
 
 
-def test_every_shape_and_footprint_kind_and_unbounded_universes():
+def test_every_shape_and_footprint_kind():
     doc = fuzzyrules.loads(EXOTIC)
     counts = {"x": 2, "y": 2, "z": 0, "out": 1}
     for name, fous in counts.items():
@@ -166,7 +166,7 @@ def test_every_shape_and_footprint_kind_and_unbounded_universes():
         assert len(by_gid(ax, "label:")) == len(doc.controllers[0].variable(name).terms)
         for line in by_gid(ax, "nominal:") + by_gid(ax, "lower:") + by_gid(ax, "upper:"):
             assert np.isfinite(line.get_ydata()).all()
-    (ax,) = membership_figure(doc, "exotic", "x").axes  # x in [-inf, inf]: the terms' extent is drawn
+    (ax,) = membership_figure(doc, "exotic", "x").axes
     lo, hi = ax.get_xlim()
     assert np.isfinite([lo, hi]).all() and lo < 0 and hi > 6
     assert png_size(to_png(ax.figure)) == (960, 540)
