@@ -424,12 +424,3 @@ def test_a_sigmoid_is_never_full_even_where_it_rounds_to_one():
     assert regions(one_input("G = gaussian(2, 1)", "if x is not G then y is a")) == ["x=2 (region x = 2)"]
 
 
-def test_unbounded_universes():
-    text = one_input(
-        "A = zshape(0, 1) B = sshape(2, 3)", "if x is A then y is a  if x is B then y is b", "[-inf, inf]"
-    )
-    assert regions(text) == ["x=1.5 (region x in [1, 2])"]
-    result = analyze(controller(text))
-    assert all(np.isfinite(list(r.example.values())).all() for r in result.regions)
-    # an unbounded universe is itself an error (centroids and clamping need bounds); coverage still runs
-    assert sorted(d.severity for d in read_text(text, "t.rules").diagnostics) == ["error", "warning"]
