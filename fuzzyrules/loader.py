@@ -77,6 +77,7 @@ def read_text(text: str, path: str = "<text>", *, check: bool = True, _stack: tu
     document = document.model_copy(update={"used": tuple(used)})
     if check:
         diagnostics.extend(run_checks(document))
+        document._errors = tuple(d for d in diagnostics if d.severity == "error")
     return Loaded(document, sort_diagnostics(diagnostics), sources)
 
 

@@ -17,7 +17,8 @@ def compile(document: Document, name: str | None = None, kind: str = "t1", *, re
     """Compile a controller or system of `document` into an evaluator.
 
     Args:
-        document: a checked document (from `fuzzyrules.load`).
+        document: a document without errors (from `fuzzyrules.load`; one with errors is refused
+            with its diagnostics).
         name: the controller or system; may be omitted when the file defines a single system, or no
             system and a single controller.
         kind: "t1" or "it2".
@@ -30,6 +31,8 @@ def compile(document: Document, name: str | None = None, kind: str = "t1", *, re
     if reducer is not None and reducer not in ("km", "ekm", "eiasc", "exhaustive"):
         raise CompileError([error(f"unknown type reducer '{reducer}' (known: km, ekm, eiasc, exhaustive)", None,
                                   did_you_mean(reducer, ("km", "ekm", "eiasc", "exhaustive")))])
+    if document.errors():
+        raise CompileError(list(document.errors()), document.sources())
     target = _pick(document, name)
     options = dict(reducer=reducer, fou_scale=fou_scale, resolution=resolution, sampling=sampling, clamp=clamp)
     if target.kind == "system":

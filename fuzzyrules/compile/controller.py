@@ -81,6 +81,15 @@ class Explanation:
     outputs: dict[str, OutputTrace]
 
 
+def _refuse_unchecked(controller: Controller) -> None:
+    """Raise ValueError naming the first term whose shape or footprint failed validation."""
+    for v in (*controller.inputs, *controller.outputs):
+        for t in v.terms:
+            nodes = [t.shape, t.fou] + ([t.fou.lower, t.fou.upper] if t.fou is not None and t.fou.kind == "explicit" else [])
+            if any(node is not None and node._unchecked for node in nodes):
+                raise ValueError(f"term '{t.name}' of '{v.name}' is invalid")
+
+
 class ControllerEvaluator:
     """Evaluates one controller on a batch: `evaluate({name: array}) -> {output: array}`.
 
@@ -117,8 +126,14 @@ class ControllerEvaluator:
         self.interval = kind == "it2" and has_fou and self.fou_scale > 0
         if self.interval:
             self._check_footprints(controller)
-        self._memberships = self._compile_memberships()
-        self._plans = tuple(self._compile_output(v, r) for r, v in enumerate(controller.outputs))
+        try:
+            _refuse_unchecked(controller)
+            self._memberships = self._compile_memberships()
+            self._plans = tuple(self._compile_output(v, r) for r, v in enumerate(controller.outputs))
+        except (ValueError, KeyError, AttributeError, TypeError) as e:  # a document with errors (read, not load)
+            raise CompileError([error(f"controller '{self.name}' has errors and cannot be compiled ({e})",
+                                      controller.span, "run `fuzzy check`; compile what fuzzyrules.load "
+                                      "returns")]) from None
 
     # ------------------------------------------------------------ compile time
     def _check_footprints(self, controller: Controller) -> None:

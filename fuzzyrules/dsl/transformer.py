@@ -25,6 +25,10 @@ from fuzzyrules.model.variables import Variable
 from fuzzyrules.suggest import did_you_mean
 
 CONSTANTS = {"pi": math.pi, "e": math.e, "inf": math.inf}
+MAX_RESOLUTION = 100_000
+"""Largest centroid resolution: bounded time and memory (fuzzylite's default is 1000, MATLAB's 101)."""
+MAX_RANGE = 10_000
+"""Most names one `a0 .. aN` range may expand to."""
 
 
 @dataclass(frozen=True)
@@ -201,8 +205,9 @@ class _Build:
                 continue
             v = self.value(expr)
             if str(name) == "resolution":
-                if isinstance(v, _Symbol) or not math.isfinite(v) or v != int(v) or v < 2:
-                    self.err("centroid resolution must be a whole number >= 2", expr, code="parameter")
+                if isinstance(v, _Symbol) or not math.isfinite(v) or v != int(v) or not 2 <= v <= MAX_RESOLUTION:
+                    self.err(f"centroid resolution must be a whole number from 2 to {MAX_RESOLUTION}", expr,
+                             code="parameter")
                 else:
                     out["resolution"] = int(v)
             else:
@@ -237,6 +242,9 @@ class _Build:
         """`ir0 .. ir7` -> ir0, ir1, ..., ir7 (same prefix, increasing integer suffix)."""
         first, last = tree.children
         m1, m2 = re.fullmatch(r"(.*?)(\d+)", str(first)), re.fullmatch(r"(.*?)(\d+)", str(last))
+        if m1 and m2 and m1[1] == m2[1] and int(m2[2]) - int(m1[2]) >= MAX_RANGE:
+            self.err(f"name range '{first} .. {last}' has more than {MAX_RANGE} names", tree, code="range")
+            return [self.ref(first)]
         if not m1 or not m2 or m1[1] != m2[1] or int(m2[2]) < int(m1[2]):
             self.err(f"bad name range '{first} .. {last}'", tree,
                      "a range is written like 'ir0 .. ir7': the same prefix and increasing numbers", code="range")

@@ -186,7 +186,7 @@ def test_wiring_cycle_is_a_compile_error():
     text = CHAIN.replace("layer first  { a = ident(u <- s) }", "layer first  { a = ident(u <- c.v) }")
     with pytest.raises(CompileError) as info:
         fuzzyrules.compile(load(text), "chain")
-    assert "cycle" in info.value.diagnostics[0].message
+    assert any("cycle" in d.message for d in info.value.diagnostics)
 
 
 # ---------------------------------------------------------------------------------- IT2 systems

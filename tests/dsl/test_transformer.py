@@ -128,7 +128,7 @@ def test_system_ranges_expand():
         ("controller c { input x in [1, 0] }",                                       1,    27,     "universe of 'x' is empty"),
         ("controller c { and prod }",                                                1,    20,     "unknown t-norm 'prod'"),
         ("controller c { reduce kmm }",                                              1,    23,     "unknown type reducer 'kmm'"),
-        ("controller c { defuzzify centroid(resolution: 1.5) }",                     1,    47,     "whole number >= 2"),
+        ("controller c { defuzzify centroid(resolution: 1.5) }",                     1,    47,     "whole number from 2"),
         ("controller c { output y in [0, 1] { A = 1 fou sigma [1, 2] } }",           1,    43,     "is crisp"),
         ("controller c { rules { if a is b then c is d with 2 } }",                  1,    46,     "weight must lie in [0, 1]"),
         ("system s { input a3 .. a1 in [0, 1] }",                                    1,    18,     "bad name range"),
@@ -160,7 +160,7 @@ def test_all_problems_are_reported_at_once():
 
 def test_non_finite_resolution_is_a_diagnostic_not_a_crash():
     _, diagnostics = build("controller c { defuzzify centroid(resolution: inf) }")
-    assert [d.message for d in diagnostics] == ["centroid resolution must be a whole number >= 2"]
+    assert [d.message for d in diagnostics] == ["centroid resolution must be a whole number from 2 to 100000"]
 
 
 def test_per_side_lag_may_decrease():
@@ -205,3 +205,10 @@ def test_table_condition_joins_every_cell():
     assert len(rules) == 3
     assert [[(p.variable.name, p.term.name) for p in r.propositions()] for r in rules][0] == [
         ("a", "L"), ("b", "L"), ("g", "H")]
+
+
+def test_sizes_are_bounded():
+    _, diagnostics = build("controller c { defuzzify centroid(resolution: 10001000) }")
+    assert [d.message for d in diagnostics] == ["centroid resolution must be a whole number from 2 to 100000"]
+    _, diagnostics = build("system s { input a0 .. a99999999 in [0, 1] }")
+    assert [d.message for d in diagnostics] == ["name range 'a0 .. a99999999' has more than 10000 names"]

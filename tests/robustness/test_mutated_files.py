@@ -6,7 +6,10 @@ traceback). Mutations: deleted, duplicated and swapped tokens, inserted characte
 
 from __future__ import annotations
 
+import contextlib
+import os
 import re
+import signal
 
 import numpy as np
 from hypothesis import HealthCheck, given, settings
@@ -48,12 +51,35 @@ def mutated(draw, sources):
     return "".join(tokens)
 
 
-FAST = settings(max_examples=int(__import__("os").environ.get("FUZZ_EXAMPLES", "150")), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# Derandomized: the suite runs the same inputs every time (a long random run: FUZZ_EXAMPLES=5000 FUZZ_RANDOM=1).
+@contextlib.contextmanager
+def bounded(seconds: int = 20):
+    """Fail an input that takes longer than `seconds` (a hang is a bug too)."""
+
+    def expire(*_):
+        raise TimeoutError(f"input took more than {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+FAST = settings(max_examples=int(os.environ.get("FUZZ_EXAMPLES", "150")), deadline=None,
+                derandomize=not os.environ.get("FUZZ_RANDOM"), suppress_health_check=[HealthCheck.too_slow])
 
 
 @FAST
 @given(mutated(SOURCES))
 def test_mutated_rules_files_give_diagnostics_not_exceptions(text):
+    with bounded():
+        check_rules_text(text)
+
+
+def check_rules_text(text: str) -> None:
     loaded = fuzzyrules.read_text(text, "mutated.rules")
     for d in loaded.diagnostics:
         assert d.message and d.severity in ("error", "warning", "note")
@@ -74,7 +100,8 @@ def test_mutated_rules_files_give_diagnostics_not_exceptions(text):
 @FAST
 @given(mutated(SCENARIOS))
 def test_mutated_scenarios_give_diagnostics_not_exceptions(text):
-    try:
-        loads_scenario(text, str(ROOT / "scenarios" / "mutated.toml"))
-    except FuzzyRulesError as e:
-        assert e.diagnostics and all(d.message for d in e.diagnostics)
+    with bounded():
+        try:
+            loads_scenario(text, str(ROOT / "scenarios" / "mutated.toml"))
+        except FuzzyRulesError as e:
+            assert e.diagnostics and all(d.message for d in e.diagnostics)
