@@ -107,7 +107,12 @@ def footprint_problem(term: mt.Term, fou_scale: float) -> str | None:
     Scaling widens a footprint linearly, so each kind has a largest scale: the message states it.
     """
     k, shape, fou = float(fou_scale), term.shape, term.fou
-    if fou is None or k <= 1.0:
+    if fou is None or k == 0.0:
+        return None
+    derived = [p for sh in interval_pair(term, k).shapes for p in sh.params().values()]
+    if not all(math.isfinite(p) for p in derived):  # e.g. x[0.8, 1e308]: the upper MF's vertex overflows
+        return "its lower or upper membership function has non-finite parameters"
+    if k <= 1.0:
         return None  # at most as written: validated by the model
     if fou.kind == "sigma" and shape.sigma > fou.lo:
         limit = shape.sigma / (shape.sigma - fou.lo)

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from fuzzyrules.compile.fou import footprint_problem
 from fuzzyrules.compile.membership import KERNELS, peak, support
 from fuzzyrules.errors import Diagnostic, error, warning
 from fuzzyrules.model import coverage
@@ -124,6 +125,9 @@ def _fou(t, v: Variable) -> Out:
     if f.kind == "width" and not 0 < f.lo <= 1 <= f.hi:
         return [error(f"width factors x{given} of term '{t.name}' must satisfy 0 < lo <= 1 <= hi", f.span,
                       "e.g. fou width x[0.8, 1.2]", "fou")]
+    if f.kind in ("sigma", "mean", "width") and footprint_problem(t, 1.0):
+        return [error(f"footprint {f.kind} {given} of term '{t.name}' is too wide: {footprint_problem(t, 1.0)}",
+                      f.span, code="fou")]
     return _explicit(t, v) if f.kind == "explicit" else []
 
 
