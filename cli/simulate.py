@@ -105,9 +105,11 @@ def register(app: typer.Typer) -> None:
 
         folder = out or Path("out") / f"{s.name}-{kind.value}-s{seed}"
         metrics = result.metrics[0]
-        write_atomic(folder / "trajectory.csv", trajectory_csv(result))
-        write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
-        write_atomic(folder / "trajectory.png", _png(trajectory_figure(result, s, 0)))
+        # everything is rendered before the first file is written, so an interruption leaves little to tear
+        files = {"trajectory.csv": trajectory_csv(result), "metrics.json": json.dumps(metrics, indent=2) + "\n",
+                 "trajectory.png": _png(trajectory_figure(result, s, 0))}
+        for name, data in files.items():
+            write_atomic(folder / name, data)
         if gif:
             save_gif(result, s, 0, folder / "trajectory.gif")
         _summary(console, metrics, f"{s.name}, {kind.value}, seed {seed}")
