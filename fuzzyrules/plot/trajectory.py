@@ -427,7 +427,7 @@ def comparison_figure(results: Sequence[SimResult], scenario: Scenario, labels: 
     for ax in axes[1:]:
         ax.set_ylabel("")
     fig.legend(handles=legend_handles(scenario, snapshots > 0), loc="outside lower center",
-               ncols=min(7, 3 * n), fontsize=8.5, frameon=False)
+               ncols=min(7, 2 * n), fontsize=8.5, frameon=False)
     fig.suptitle(title if title is not None else scenario.name, fontsize=12)
     return fig
 
