@@ -1,8 +1,12 @@
 """A compiled controller: T1 or IT2, centre-of-sets or Mamdani centroid, batch-first.
 
-Everything that does not depend on the inputs is done here once: membership callables, the literal
-table of the antecedents, the rule -> consequent matrices, consequent centroids (and their IT2
-centroid intervals), their sort orders for Karnik-Mendel, and the sampled output universes.
+Everything that does not depend on the inputs is done here once: the membership bank, the literal
+table of the antecedents, each output's consequent items (the rules sharing a consequent, whose
+firing is summed: exact for centre of sets), consequent centroids (and their IT2 centroid intervals)
+sorted for Karnik-Mendel, and the sampled output universes.
+
+Centre of sets runs point by point in a compiled kernel (``kernel.py``) when the JIT is available,
+else array by array in numpy here; both do the same operations in the same order (same bits).
 """
 
 from __future__ import annotations
@@ -12,13 +16,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fuzzyrules import _jit
+from fuzzyrules.compile import kernel
 from fuzzyrules.compile.antecedent import Antecedents
+from fuzzyrules.compile.bank import MembershipBank
 from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
 from fuzzyrules.compile.inputs import prepare_inputs
-from fuzzyrules.compile.operators import S_NORMS, T_NORMS, reduce_norm
+from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges, reduce_norm
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
-from fuzzyrules.typereduce import centroid_interval, left_endpoint, right_endpoint
+from fuzzyrules.typereduce import centroid_interval
+from fuzzyrules.typereduce.karnik_mendel import seq_sum
+from fuzzyrules.typereduce.block import CODES
+from fuzzyrules.typereduce.reduce import endpoint_items
+
+COS_CHUNK = 4096
+"""Centre of sets evaluates batches in chunks of this many points."""
 
 CHUNK_ELEMENTS = 1 << 22
 """Mamdani evaluation works on batch chunks of at most this many (row, term, sample) elements."""
@@ -34,22 +47,34 @@ def sample_points(lo: float, hi: float, resolution: int, sampling: str) -> np.nd
 
 @dataclass(frozen=True)
 class OutputPlan:
-    """The input-independent part of one output's reduction."""
+    """The input-independent part of one output's reduction.
+
+    Centre of sets works on *items*: the consequent terms some rule concludes, in ascending ``c_lo``
+    (stable), each summing the firing of its rules in rule order.
+    """
 
     name: str
     terms: tuple[str, ...]
     rule_term: np.ndarray  # (R,) the term each rule concludes for this output, -1 if none
-    rule_order: np.ndarray  # rules concluding this output, grouped by term
-    group_starts: np.ndarray  # where each used term's group starts in rule_order
-    group_terms: np.ndarray  # the used terms, in group order
-    c_lo: np.ndarray  # (K,) consequent centroid interval (T1: c_lo is c_hi)
+    items: np.ndarray  # (M,) term index of each item, ascending c_lo
+    item_rules: tuple[np.ndarray, ...]  # the rules of each item, ascending
+    c_lo: np.ndarray  # (M,) consequent centroid interval of each item (T1: c_lo is c_hi)
     c_hi: np.ndarray
-    order_lo: np.ndarray  # argsort of c_lo, c_hi (KM needs sorted consequents)
-    order_hi: np.ndarray
+    perm: np.ndarray  # (M,) items in ascending c_hi (stable): y_r works in this order
     x: np.ndarray | None  # (P,) samples of the universe (Mamdani only)
-    mf_lo: np.ndarray | None  # (K, P) sampled output memberships (Mamdani only)
+    mf_lo: np.ndarray | None  # (K, P) sampled output memberships of every term (Mamdani only)
     mf_hi: np.ndarray | None
     default: float | None
+
+    def group(self, w: np.ndarray) -> np.ndarray:
+        """(M, N) item firing: each item's rule firing (rows of `w`, (R, N)) summed in rule order."""
+        if not self.items.size:
+            return np.zeros((0, w.shape[1]))
+        f = w[[rules[0] for rules in self.item_rules]]
+        for rank in range(1, max(len(rules) for rules in self.item_rules)):
+            sel = [i for i, rules in enumerate(self.item_rules) if len(rules) > rank]
+            f[sel] += w[[self.item_rules[i][rank] for i in sel]]
+        return f
 
 
 @dataclass(frozen=True)
@@ -128,12 +153,13 @@ class ControllerEvaluator:
             self._check_footprints(controller)
         try:
             _refuse_unchecked(controller)
-            self._memberships = self._compile_memberships()
-            self._plans = tuple(self._compile_output(v, r) for r, v in enumerate(controller.outputs))
+            self._compile_literals()
+            self._plans = tuple(self._compile_output(v) for v in controller.outputs)
         except (ValueError, KeyError, AttributeError, TypeError) as e:  # a document with errors (read, not load)
             raise CompileError([error(f"controller '{self.name}' has errors and cannot be compiled ({e})",
                                       controller.span, "run `fuzzy check`; compile what fuzzyrules.load "
                                       "returns")]) from None
+        self._compile_kernel_tables()
 
     # ------------------------------------------------------------ compile time
     def _check_footprints(self, controller: Controller) -> None:
@@ -148,29 +174,51 @@ class ControllerEvaluator:
             raise CompileError(problems)
 
     def _pair(self, term):
+        """(lower shape, lower MF, upper shape, upper MF); a shape is None where the MF is not a plain shape."""
         if self.interval:
             pair = interval_pair(term, self.fou_scale)
-            return pair.lower, pair.upper
-        f = nominal(term.shape)
-        return f, None
+            return pair.lower_shape, pair.lower, pair.upper_shape, pair.upper
+        return term.shape, nominal(term.shape), term.shape, None
 
-    def _compile_memberships(self) -> dict[tuple[str, str], tuple]:
-        out = {}
+    def _compile_literals(self) -> None:
+        """The membership bank, each literal's lower/upper row in its output, and the hedged literals."""
+        curves, rows = [], {}  # rows[(var, term)] = (lower curve, upper curve)
         for var, _hedges, term in self.antecedents.literals:
-            variable = self.controller.variable(var)
-            out[(var, term)] = self._pair(variable.term(term))
-        return out
+            if (var, term) in rows:
+                continue
+            v = self.inputs.index(var)
+            lo_shape, lo_f, hi_shape, hi_f = self._pair(self.controller.variable(var).term(term))
+            curves.append((v, lo_shape, lo_f))
+            if hi_f is None:
+                rows[(var, term)] = (len(curves) - 1,) * 2
+            else:
+                curves.append((v, hi_shape, hi_f))
+                rows[(var, term)] = (len(curves) - 2, len(curves) - 1)
+        self._bank = bank = MembershipBank(curves)
+        self._term_rows = {key: (int(bank.position[lo]), int(bank.position[hi])) for key, (lo, hi) in rows.items()}
+        lit_lo, lit_hi, hedged = [], [], []
+        extra = bank.size + 1
+        for j, (var, hedges, term) in enumerate(self.antecedents.literals):
+            lo, hi = self._term_rows[(var, term)]
+            if hedges:
+                hedged.append((hedges, lo, hi))
+                lo, hi = extra, (extra + 1 if self.interval else extra)
+                extra = hi + 1
+            lit_lo.append(lo)
+            lit_hi.append(hi)
+        self._hedged = tuple(hedged)
+        self._extra = extra - (bank.size + 1)
+        # literal index -> row, with the padding literal (index n_literals) on the ones row
+        self._lit_lo = np.array(lit_lo + [bank.ones], dtype=np.intp)
+        self._lit_hi = np.array(lit_hi + [bank.ones], dtype=np.intp)
 
-    def _compile_output(self, variable, _index) -> OutputPlan:
+    def _compile_output(self, variable) -> OutputPlan:
         terms = variable.term_names
         rule_term = np.full(len(self.rules), -1, dtype=np.intp)
         for r, rule in enumerate(self.rules):
             for c in rule.consequents:
                 if c.variable.name == variable.name:
                     rule_term[r] = terms.index(c.term.name)
-        concluding = np.nonzero(rule_term >= 0)[0]
-        rule_order = concluding[np.argsort(rule_term[concluding], kind="stable")]
-        group_terms, group_starts = np.unique(rule_term[rule_order], return_index=True)
         default = None if self.error_on_no_fire else self.controller.no_fire.value(variable.name)
         x = mf_lo = mf_hi = None
         if self.defuzzifier == "centroid":
@@ -181,13 +229,17 @@ class ControllerEvaluator:
                     "needs membership functions", variable.span, "use 'defuzzify cos' or give the terms shapes")])
             x = sample_points(variable.lo, variable.hi, self.resolution, self.sampling)
             pairs = [self._pair(t) for t in variable.terms]
-            mf_lo = np.array([lo(x) for lo, _ in pairs]).reshape(len(terms), x.size)
-            mf_hi = mf_lo if not self.interval else np.array([hi(x) for _, hi in pairs]).reshape(len(terms), x.size)
+            mf_lo = np.array([lo(x) for _, lo, _, _ in pairs]).reshape(len(terms), x.size)
+            mf_hi = mf_lo if not self.interval else np.array([hi(x) for *_, hi in pairs]).reshape(len(terms), x.size)
             c_lo = c_hi = np.zeros(len(terms))
         else:
             c_lo, c_hi = self._centroids(variable)
-        return OutputPlan(variable.name, terms, rule_term, rule_order, group_starts, group_terms, c_lo, c_hi,
-                          np.argsort(c_lo, kind="stable"), np.argsort(c_hi, kind="stable"), x, mf_lo, mf_hi, default)
+        used = np.unique(rule_term[rule_term >= 0])
+        items = used[np.argsort(c_lo[used], kind="stable")]
+        item_rules = tuple(np.flatnonzero(rule_term == t) for t in items)
+        perm = np.argsort(c_hi[items], kind="stable")
+        return OutputPlan(variable.name, terms, rule_term, items, item_rules, c_lo[items], c_hi[items], perm,
+                          x, mf_lo, mf_hi, default)
 
     def _centroids(self, variable) -> tuple[np.ndarray, np.ndarray]:
         """Consequent centroids: a crisp term's value (IT2: its interval), a shape's (IT2: interval) centroid."""
@@ -208,44 +260,82 @@ class ControllerEvaluator:
         c_lo = np.array(lo, dtype=float)
         return c_lo, (c_lo if not self.interval else np.array(hi, dtype=float))
 
+    def _compile_kernel_tables(self) -> None:
+        """The flat arrays the compiled centre-of-sets kernel reads (see ``kernel.py``)."""
+        a = self.antecedents
+        self._fused = (not a.general_rules and len(a.conjunction_rules) == a.n_rules and a.n_rules > 0
+                       and a.t_norm in kernel.T_NORM_CODES)
+        self._conj_lo = np.ascontiguousarray(self._lit_lo[a.conjunction_index])
+        self._conj_hi = np.ascontiguousarray(self._lit_hi[a.conjunction_index])
+        if self.defuzzifier == "centroid":
+            return
+        plans = self._plans
+        sizes = [p.items.size for p in plans]
+        self._item_start = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
+        rules = [r for p in plans for r in p.item_rules]
+        self._rule_start = np.concatenate([[0], np.cumsum([len(r) for r in rules])]).astype(np.intp)
+        self._rule_index = np.concatenate(rules + [np.zeros(0, dtype=np.intp)]).astype(np.intp)
+        self._c_lo = np.concatenate([p.c_lo for p in plans] + [np.zeros(0)])
+        self._c_hi_sorted = np.concatenate([p.c_hi[p.perm] for p in plans] + [np.zeros(0)])
+        self._perm = np.concatenate([p.perm for p in plans] + [np.zeros(0, dtype=np.intp)]).astype(np.intp)
+        self._method = CODES[self.reducer]
+
     # ------------------------------------------------------------ evaluation
-    def _fire(self, values: dict[str, np.ndarray], n: int):
-        memberships = {}
-        for key, (lower, upper) in self._memberships.items():
-            x = values[key[0]]
-            lo = lower(x)
-            memberships[key] = (lo, upper(x) if upper is not None else lo)
-        lower, upper = self.antecedents.literal_matrix(memberships, n)
-        return self.antecedents.fire(lower, upper if self.interval else None), memberships
+    def _memberships(self, xs: np.ndarray) -> np.ndarray:
+        """(rows, N) membership rows of inputs `xs` (V, N): the bank's, then the hedged literals'."""
+        rows = self._bank.evaluate(xs, self._extra)
+        extra = self._bank.size + 1
+        for hedges, lo, hi in self._hedged:
+            h_lo, h_hi = apply_hedges(hedges, rows[lo], rows[hi])
+            rows[extra] = h_lo
+            if self.interval:
+                rows[extra + 1] = h_hi
+            extra += 2 if self.interval else 1
+        return rows
 
-    @staticmethod
-    def _group(plan: OutputPlan, w: np.ndarray) -> np.ndarray:
-        """(N, K) firing summed over the rules sharing each consequent (exact for centre of sets).
+    def _fire(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(R, N) lower and upper rule firing (T1: the same array twice)."""
+        lower = rows[self._lit_lo]
+        return self.antecedents.fire(lower, rows[self._lit_hi] if self.interval else None)
 
-        `w` is (R, N). A segment sum rather than a matrix product: BLAS would sum in a batch-size
-        dependent order, and a batch must give the same bits as its rows evaluated one by one.
-        """
-        f = np.zeros((len(plan.terms), w.shape[1]))
-        if plan.rule_order.size:
-            f[plan.group_terms] = np.add.reduceat(w[plan.rule_order], plan.group_starts, axis=0)
-        return np.ascontiguousarray(f.T)
-
-    def _reduce(self, plan: OutputPlan, w_lo: np.ndarray, w_hi: np.ndarray):
-        """(y_l, y_r, fired) for one output; rows where nothing fired are nan here."""
-        if plan.x is not None:
-            return self._reduce_centroid(plan, w_lo, w_hi)
-        f_lo = self._group(plan, w_lo)
-        f_hi = f_lo if w_hi is w_lo else self._group(plan, w_hi)
-        fired = f_hi.sum(axis=1) > 0
+    def _cos_numpy(self, w_lo: np.ndarray, w_hi: np.ndarray, plan: OutputPlan):
+        """(y_l, y_r, fired, (f_lo, f_hi, left, right)) of one output, array by array (the kernel's twin)."""
+        f_lo = plan.group(w_lo)
+        f_hi = f_lo if w_hi is w_lo else plan.group(w_hi)
+        n = w_lo.shape[1]
+        if not plan.items.size:
+            nan = np.full(n, np.nan)
+            return nan, nan, np.zeros(n, dtype=bool), (f_lo, f_hi, None, None)
+        total = seq_sum(f_hi)
+        fired = total > 0
         if not self.interval:
             with np.errstate(invalid="ignore", divide="ignore"):
-                y = (f_lo * plan.c_lo).sum(axis=1) / f_lo.sum(axis=1)
+                y = seq_sum(f_lo * plan.c_lo[:, None]) / total
             y = np.where(fired, y, np.nan)
             return y, y, fired, (f_lo, f_hi, None, None)
-        o_lo, o_hi = plan.order_lo, plan.order_hi
-        left = left_endpoint(plan.c_lo[o_lo], f_lo[:, o_lo], f_hi[:, o_lo], self.reducer)
-        right = right_endpoint(plan.c_hi[o_hi], f_lo[:, o_hi], f_hi[:, o_hi], self.reducer)
+        left = endpoint_items(plan.c_lo, f_lo, f_hi, self.reducer, False)
+        right = endpoint_items(plan.c_hi[plan.perm], f_lo[plan.perm], f_hi[plan.perm], self.reducer, True)
         return left.y, right.y, fired, (f_lo, f_hi, left.switch, right.switch)
+
+    def _cos(self, rows: np.ndarray):
+        """(O, N) y_l, y_r and fired of every output, centre of sets."""
+        n = rows.shape[1]
+        if not _jit.ENABLED:
+            w_lo, w_hi = self._fire(rows)
+            parts = [self._cos_numpy(w_lo, w_hi, plan)[:3] for plan in self._plans]
+            return tuple(np.array([p[i] for p in parts]).reshape(len(parts), n) for i in range(3))
+        y_l, y_r = np.empty((len(self._plans), n)), np.empty((len(self._plans), n))
+        fired = np.empty((len(self._plans), n), dtype=bool)
+        tables = (self.interval, self._method, self._item_start, self._rule_start, self._rule_index, self._c_lo,
+                  self._c_hi_sorted, self._perm, y_l, y_r, fired)
+        if self._fused:
+            a = self.antecedents
+            kernel.cos_from_literals(rows, self._conj_lo, self._conj_hi, kernel.T_NORM_CODES[a.t_norm], a.weights,
+                                     bool(np.any(a.weights != 1.0)), *tables)
+        else:
+            w_lo, w_hi = self._fire(rows)
+            kernel.cos_from_firing(w_lo, w_hi, *tables)
+        return y_l, y_r, fired
 
     def _reduce_centroid(self, plan: OutputPlan, w_lo: np.ndarray, w_hi: np.ndarray):
         """Mamdani: implication, aggregation over rules, then the (IT2: interval) centroid of the sampled set."""
@@ -272,18 +362,26 @@ class ControllerEvaluator:
                 with np.errstate(invalid="ignore", divide="ignore"):
                     y_l[rows] = np.where(ok, (sets[0] * plan.x).sum(axis=1) / mass, np.nan)
                 y_r[rows] = y_l[rows]
-        return y_l, y_r, fired, None
+        return y_l, y_r, fired
 
     def _run(self, inputs: Mapping[str, object]):
+        """(values, shape, {output: (y_l, y_r)}) with the no-fire policy applied."""
         values, shape, n = prepare_inputs(inputs, self.inputs, self.universes, self.clamp, self.name)
-        (w_lo, w_hi), memberships = self._fire(values, n)
+        xs = np.stack([values[k] for k in self.inputs]) if self.inputs else np.zeros((0, n))
+        if self.defuzzifier == "centroid":
+            w_lo, w_hi = self._fire(self._memberships(xs))
+            parts = [self._reduce_centroid(plan, w_lo, w_hi) for plan in self._plans]
+        else:
+            # chunks keep the membership rows and firing in cache; every point is computed the same way
+            out = [self._cos(self._memberships(xs[:, s:s + COS_CHUNK])) for s in range(0, max(n, 1), COS_CHUNK)]
+            y_l, y_r, fired = (np.concatenate(parts, axis=1) if len(out) > 1 else parts[0] for parts in zip(*out))
+            parts = list(zip(y_l, y_r, fired))
         results = {}
-        for plan in self._plans:
-            y_l, y_r, fired, detail = self._reduce(plan, w_lo, w_hi)
+        for plan, (y_l, y_r, fired) in zip(self._plans, parts):
             if not fired.all():
                 y_l, y_r = self._no_fire(plan, y_l, y_r, fired, values)
-            results[plan.name] = (y_l, y_r, fired, detail)
-        return values, shape, memberships, (w_lo, w_hi), results
+            results[plan.name] = (y_l, y_r)
+        return values, shape, results
 
     def _no_fire(self, plan: OutputPlan, y_l, y_r, fired, values):
         if plan.default is None:
@@ -296,39 +394,44 @@ class ControllerEvaluator:
 
     def evaluate(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
         """Crisp outputs by name, shaped like the inputs (IT2: (y_l + y_r) / 2)."""
-        *_, shape, _m, _w, results = self._run(inputs)
+        _, shape, results = self._run(inputs)
         if not self.interval:
-            return {name: r[0].reshape(shape) for name, r in results.items()}
-        return {name: (0.5 * (r[0] + r[1])).reshape(shape) for name, r in results.items()}
+            return {name: y_l.reshape(shape) for name, (y_l, _) in results.items()}
+        return {name: (0.5 * (y_l + y_r)).reshape(shape) for name, (y_l, y_r) in results.items()}
 
     def evaluate_interval(self, inputs: Mapping[str, object]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """[y_l, y_r] per output (T1, or IT2 without footprint: y_l == y_r)."""
-        *_, shape, _m, _w, results = self._run(inputs)
-        return {name: (r[0].reshape(shape), r[1].reshape(shape)) for name, r in results.items()}
+        _, shape, results = self._run(inputs)
+        return {name: (y_l.reshape(shape), y_r.reshape(shape)) for name, (y_l, y_r) in results.items()}
 
     def explain(self, point: Mapping[str, float]) -> Explanation:
         """Memberships, rule firings, consequent items, switch points and [y_l, y_r] for one input point."""
         from fuzzyrules.model.render import render_rule
 
-        values, shape, memberships, (w_lo, w_hi), results = self._run(point)
+        values, shape, results = self._run(point)
         if int(np.prod(shape)) != 1:
             raise EvaluationError([error("explain takes one input point (scalars), got a batch")])
+        rows = self._memberships(np.stack([values[k] for k in self.inputs]))
+        w_lo, w_hi = self._fire(rows)
         grouped: dict[str, dict[str, tuple[float, float]]] = {}
-        for (var, term), (lo, hi) in memberships.items():
-            grouped.setdefault(var, {})[term] = (float(lo[0]), float(hi[0]))
+        for (var, term), (lo, hi) in self._term_rows.items():
+            grouped.setdefault(var, {})[term] = (float(rows[lo, 0]), float(rows[hi, 0]))
         rules = tuple((r, render_rule(rule), float(w_lo[r, 0]), float(w_hi[r, 0])) for r, rule in enumerate(self.rules))
         outputs = {}
         for plan in self._plans:
-            y_l, y_r, fired, detail = results[plan.name]
+            y_l, y_r = results[plan.name]
+            fired = bool(np.any(w_hi[plan.rule_term >= 0, 0] > 0)) if plan.x is None else bool(np.isfinite(y_l[0]))
             items, left, right = (), None, None
-            if detail is not None:
-                f_lo, f_hi, s_l, s_r = detail
-                fired_item = f_hi[0] > 0
-                items = tuple((plan.terms[k], float(plan.c_lo[k]), float(plan.c_hi[k]), float(f_lo[0, k]),
-                               float(f_hi[0, k])) for k in plan.order_lo if fired_item[k])
-                if s_l is not None:  # the reducers count over all consequents; the trace over those that fire
-                    left = int(fired_item[plan.order_lo][: s_l[0]].sum())
-                    right = int(fired_item[plan.order_hi][: s_r[0]].sum())
+            if plan.x is None:
+                _, _, fired_row, (f_lo, f_hi, s_l, s_r) = self._cos_numpy(w_lo, w_hi, plan)
+                fired = bool(fired_row[0])
+                firing = f_hi[:, 0] > 0
+                items = tuple((plan.terms[t], float(plan.c_lo[i]), float(plan.c_hi[i]), float(f_lo[i, 0]),
+                               float(f_hi[i, 0])) for i, t in enumerate(plan.items) if firing[i])
+                if s_l is not None and fired:  # the reducers count over all items; the trace over those that fire
+                    left = int(firing[: s_l[0]].sum())
+                    right = int(firing[plan.perm][: s_r[0]].sum())
             yl, yr = float(y_l[0]), float(y_r[0])
-            outputs[plan.name] = OutputTrace(yl, yr, 0.5 * (yl + yr), items, left, right, bool(fired[0]))
-        return Explanation(self.name, self.kind, {k: float(v[0]) for k, v in values.items()}, grouped, rules, outputs)
+            outputs[plan.name] = OutputTrace(yl, yr, 0.5 * (yl + yr), items, left, right, fired)
+        grouped_inputs = {k: float(v[0]) for k, v in values.items()}
+        return Explanation(self.name, self.kind, grouped_inputs, grouped, rules, outputs)

@@ -51,6 +51,8 @@ class MembershipPair:
     upper: Membership
     shapes: tuple  # every shape involved (for breakpoints of the coverage analysis)
     lag_levels: tuple[tuple[object, float, float], ...] = ()  # (shape, level, peak): LMF is 0 where shape <= level
+    lower_shape: object = None  # the shape whose nominal MF `lower` is, if it is one (vectorised evaluation)
+    upper_shape: object = None
 
 
 def interval_pair(term: mt.Term, fou_scale: float = 1.0) -> MembershipPair:
@@ -58,22 +60,23 @@ def interval_pair(term: mt.Term, fou_scale: float = 1.0) -> MembershipPair:
     k, shape, fou = float(fou_scale), term.shape, term.fou
     if fou is None or k == 0.0 or fou.kind == "interval":
         f = nominal(shape)
-        return MembershipPair(f, f, (shape,))
+        return MembershipPair(f, f, (shape,), lower_shape=shape, upper_shape=shape)
     if fou.kind == "sigma":
         lo = _replace(shape, sigma=shape.sigma - k * (shape.sigma - fou.lo))
         hi = _replace(shape, sigma=shape.sigma + k * (fou.hi - shape.sigma))
-        return MembershipPair(nominal(lo), nominal(hi), (lo, hi))
+        return MembershipPair(nominal(lo), nominal(hi), (lo, hi), lower_shape=lo, upper_shape=hi)
     if fou.kind == "mean":
         m1 = shape.mean - k * (shape.mean - fou.lo)
         m2 = shape.mean + k * (fou.hi - shape.mean)
         left, right = _replace(shape, mean=m1), _replace(shape, mean=m2)
         flat = mt.Gaussian2(mean1=m1, sigma1=shape.sigma, mean2=m2, sigma2=shape.sigma, height=shape.height)
         f_left, f_right = nominal(left), nominal(right)
-        return MembershipPair(lambda x: np.minimum(f_left(x), f_right(x)), nominal(flat), (left, right, flat))
+        return MembershipPair(lambda x: np.minimum(f_left(x), f_right(x)), nominal(flat), (left, right, flat),
+                              upper_shape=flat)
     if fou.kind == "width":
         lo = _scaled_width(shape, 1.0 - k * (1.0 - fou.lo))
         hi = _scaled_width(shape, 1.0 + k * (fou.hi - 1.0))
-        return MembershipPair(nominal(lo), nominal(hi), (lo, hi))
+        return MembershipPair(nominal(lo), nominal(hi), (lo, hi), lower_shape=lo, upper_shape=hi)
     if fou.kind == "lower":
         scale = 1.0 - k * (1.0 - fou.scale)
         lag_left, lag_right = (k * g for g in fou.lag)
@@ -89,11 +92,12 @@ def interval_pair(term: mt.Term, fou_scale: float = 1.0) -> MembershipPair:
             return scale * np.clip(rising, 0.0, 1.0) * shape.height
 
         levels = ((shape, lag_left * shape.height, top), (shape, lag_right * shape.height, top))
-        return MembershipPair(lower, upper, (shape,), levels)
+        return MembershipPair(lower, upper, (shape,), levels, upper_shape=shape)
     # explicit lower/upper pair, interpolated pointwise around the nominal shape
     f_nom, f_lo, f_hi = nominal(shape), nominal(fou.lower), nominal(fou.upper)
     if k == 1.0:
-        return MembershipPair(f_lo, f_hi, (shape, fou.lower, fou.upper))
+        return MembershipPair(f_lo, f_hi, (shape, fou.lower, fou.upper), lower_shape=fou.lower,
+                              upper_shape=fou.upper)
     return MembershipPair(
         lambda x: np.clip(f_nom(x) - k * (f_nom(x) - f_lo(x)), 0.0, 1.0),
         lambda x: np.clip(f_nom(x) + k * (f_hi(x) - f_nom(x)), 0.0, 1.0),

@@ -9,6 +9,27 @@ import numpy as np
 from fuzzyrules.errors import EvaluationError, error
 from fuzzyrules.suggest import did_you_mean
 
+_SCALARS = (float, int, np.floating, np.integer)
+
+
+def _point(inputs: Mapping[str, object], names: tuple[str, ...], universes, clamp: bool):
+    """The fast path for one point given as plain numbers, or None (anything unusual takes the full path)."""
+    if len(inputs) != len(names):
+        return None
+    values = {}
+    for k in names:
+        v = inputs.get(k)
+        if not isinstance(v, _SCALARS) or isinstance(v, bool):
+            return None
+        v = float(v)
+        lo, hi = universes[k]
+        if not lo <= v <= hi:  # NaN and values outside the universe: the full path clamps or explains
+            if v != v or not clamp:
+                return None
+            v = min(max(v, lo), hi)
+        values[k] = np.array([v])
+    return values
+
 
 def prepare_inputs(inputs: Mapping[str, object], names: tuple[str, ...], universes: dict[str, tuple[float, float]],
                    clamp: bool, owner: str) -> tuple[dict[str, np.ndarray], tuple[int, ...], int]:
@@ -20,6 +41,9 @@ def prepare_inputs(inputs: Mapping[str, object], names: tuple[str, ...], univers
     Returns:
         (values by name, the common shape, N).
     """
+    point = _point(inputs, names, universes, clamp)
+    if point is not None:
+        return point, (), 1
     unknown = [k for k in inputs if k not in names]
     missing = [k for k in names if k not in inputs]
     problems = [error(f"'{owner}' has no input '{k}' (inputs: {', '.join(names)})", None, did_you_mean(k, names))

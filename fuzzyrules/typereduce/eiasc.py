@@ -6,14 +6,14 @@ firing one at a time in ascending order of ``c``:
     L <- L + 1,  a <- a + c_L (w_hi_L - w_lo_L),  b <- b + (w_hi_L - w_lo_L),  y_l = a / b,
 
 until ``y_l <= c_{L+1}``. The right endpoint is the same loop on the mirrored problem (``reduce.py``), which
-is Wu & Nie's right-hand loop run from ``R = M`` downwards.
+is Wu & Nie's right-hand loop run from ``R = M`` downwards. Firing arrays are (M, N), items first.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .karnik_mendel import switch_bounds
+from .karnik_mendel import seq_sum, switch_bounds
 
 __all__ = ["eiasc_switch"]
 
@@ -23,8 +23,8 @@ def eiasc_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bo
 
     Args:
         c: (M,) sorted ascending.
-        w_lo: (N, M) lower firing.
-        w_hi: (N, M) upper firing, each row with some positive entry.
+        w_lo: (M, N) lower firing.
+        w_hi: (M, N) upper firing, each column with some positive entry.
         right: unused (the mirrored problem starts the same way).
 
     Returns:
@@ -32,17 +32,17 @@ def eiasc_switch(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, *, right: bo
     """
     del right
     m = c.shape[0]
-    k_min, k_max = switch_bounds(w_hi)
-    a = (w_lo * c).sum(axis=-1)
-    b = w_lo.sum(axis=-1)
+    _, k_max = switch_bounds(w_hi)
+    a = seq_sum(w_lo * c[:, None])
+    b = seq_sum(w_lo)
     d = w_hi - w_lo
     k = np.zeros(a.shape[0], dtype=np.int64)
     active = np.arange(a.shape[0])
     for step in range(1, m + 1):
         if active.size == 0:
             break
-        a[active] += c[step - 1] * d[active, step - 1]
-        b[active] += d[active, step - 1]
+        a[active] += c[step - 1] * d[step - 1, active]
+        b[active] += d[step - 1, active]
         k[active] = step
         if step == m:
             break

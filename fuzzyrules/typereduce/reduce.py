@@ -34,6 +34,7 @@ __all__ = [
     "Endpoint",
     "Interval",
     "centroid_interval",
+    "endpoint_items",
     "left_endpoint",
     "reduce_interval",
     "right_endpoint",
@@ -113,17 +114,20 @@ def _check(c, w_lo, w_hi, method: str) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return c, w_lo, w_hi
 
 
-def _endpoint(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, method: str, right: bool) -> Endpoint:
-    n, m = w_hi.shape
+def endpoint_items(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, method: str, right: bool) -> Endpoint:
+    """One endpoint from items-first (M, N) firing, unchecked: the compiled evaluators' entry point."""
+    m, n = w_hi.shape
     y = np.full(n, np.nan)
     switch = np.full(n, -1, dtype=np.int64)
     iterations = np.zeros(n, dtype=np.int64)
-    alive = np.flatnonzero((w_hi > 0).any(axis=-1))
+    alive = np.flatnonzero((w_hi > 0).any(axis=0))
     if alive.size:
-        lo, hi = w_lo[alive], w_hi[alive]
+        all_alive = alive.size == n
+        lo = w_lo if all_alive else w_lo[:, alive]
+        hi = w_hi if all_alive else w_hi[:, alive]
         if right:
             # max of c is -(min of -c): the mirrored left problem, its leading items are our trailing ones.
-            k, its = _SEARCH[method](-c[::-1], lo[:, ::-1], hi[:, ::-1], right=True)
+            k, its = _SEARCH[method](-c[::-1], lo[::-1], hi[::-1], right=True)
             k = m - k
             y[alive] = switched_mean(c, lo, hi, k)
         else:
@@ -132,6 +136,11 @@ def _endpoint(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, method: str, ri
         switch[alive] = k
         iterations[alive] = its
     return Endpoint(y, switch, iterations)
+
+
+def _endpoint(c: np.ndarray, w_lo: np.ndarray, w_hi: np.ndarray, method: str, right: bool) -> Endpoint:
+    """(N, M) public layout -> the items-first search."""
+    return endpoint_items(c, np.ascontiguousarray(w_lo.T), np.ascontiguousarray(w_hi.T), method, right)
 
 
 def left_endpoint(c, w_lo, w_hi, method: str = "km") -> Endpoint:

@@ -284,11 +284,12 @@ def test_switch_reproduces_y(problem):
     pos = np.arange(c.size)
     for method in ALL:
         left, right = endpoints(c, lo, hi, method)
-        # vectorised recomputation with the documented convention: exact
+        # vectorised recomputation with the documented convention (sums in item order): exact
         w_l = np.where(pos < left.switch[:, None], hi, lo)[alive]
         w_r = np.where(pos < right.switch[:, None], lo, hi)[alive]
-        np.testing.assert_array_equal(left.y[alive], (w_l * c).sum(axis=1) / w_l.sum(axis=1))
-        np.testing.assert_array_equal(right.y[alive], (w_r * c).sum(axis=1) / w_r.sum(axis=1))
+        in_order = lambda a: np.cumsum(a, axis=1)[:, -1]  # noqa: E731  (cumsum adds strictly left to right)
+        np.testing.assert_array_equal(left.y[alive], in_order(w_l * c) / in_order(w_l))
+        np.testing.assert_array_equal(right.y[alive], in_order(w_r * c) / in_order(w_r))
         # independent plain-Python recomputation, correctly rounded sums
         for row in np.flatnonzero(alive):
             for end, first, rest in ((left, hi, lo), (right, lo, hi)):

@@ -1,0 +1,213 @@
+"""The type reducers on a block of points in lockstep, as loops for the JIT (see ``fuzzyrules._jit``).
+
+These are the numpy searches of ``karnik_mendel.py``, ``eiasc.py`` and ``exhaustive.py`` written out with the
+points innermost: every point goes through the same IEEE operations in the same order as in numpy, so a
+jitted evaluator and the numpy one agree bit for bit. A point whose search has stopped is left alone while
+the others go on (numpy's shrinking set of active columns). Firing blocks are (M, B) with the first `nb`
+columns in use, every column with some upper firing; ``c`` is sorted ascending.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fuzzyrules._jit import jit
+
+CODES = {"km": 0, "ekm": 1, "eiasc": 2, "exhaustive": 3}
+"""Method name -> the integer the kernels take."""
+
+
+@jit
+def switched_mean(c, first, rest, k, nb, y):
+    """y[j] = mean with items ``0..k[j]-1`` weighted by `first`, the others by `rest` (eqs. 8-9)."""
+    m = c.shape[0]
+    num, den = np.empty(nb), np.empty(nb)
+    for j in range(nb):
+        w = first[0, j] if k[j] > 0 else rest[0, j]
+        num[j] = w * c[0]
+        den[j] = w
+    for i in range(1, m):
+        for j in range(nb):
+            w = first[i, j] if i < k[j] else rest[i, j]
+            num[j] += w * c[i]
+            den[j] += w
+    for j in range(nb):
+        y[j] = num[j] / den[j]
+
+
+@jit
+def _bounds(hi, nb, k_min, k_max):
+    m = hi.shape[0]
+    for j in range(nb):
+        k_min[j] = 1  # np.argmax of an all-False column is 0
+    for i in range(m - 1, -1, -1):
+        for j in range(nb):
+            if hi[i, j] > 0:
+                k_min[j] = i + 1
+    for j in range(nb):
+        k_max[j] = max(m - 1, k_min[j])
+
+
+@jit
+def _iterate(c, lo, hi, nb, y, k, k_min, k_max, ekm, a0, b0, p, q):
+    """``karnik_mendel._iterate`` for a block: relocate k from y until no point's k changes."""
+    m = c.shape[0]
+    top = abs(c[0])
+    for i in range(1, m):
+        top = max(top, abs(c[i]))
+    tol = 8.0 * (m + 1) * 2.220446049250313e-16 * top
+    active = np.ones(nb, dtype=np.bool_)
+    count, below, above, k_new = np.empty(nb, np.int64), np.empty(nb, np.int64), np.empty(nb, np.int64), \
+        np.empty(nb, np.int64)
+    y_new = np.empty(nb)
+    w = np.empty(m)
+    for _ in range(m + 2):
+        for j in range(nb):
+            count[j] = 0
+            below[j] = 0
+            above[j] = 0
+        for i in range(m):
+            for j in range(nb):
+                count[j] += c[i] <= y[j]
+                below[j] += c[i] < y[j] - tol
+                above[j] += c[i] < y[j] + tol
+        moving = False
+        for j in range(nb):
+            if not active[j]:
+                continue
+            kn = count[j]
+            if below[j] < above[j]:  # some c within rounding of y: decide from the sign of the exact pull
+                for i in range(m):
+                    if k[j] < 0:
+                        w[i] = 0.5 * (lo[i, j] + hi[i, j])
+                    else:
+                        w[i] = hi[i, j] if i < k[j] else lo[i, j]
+                kn = 0
+                for i in range(m):
+                    pull = 0.0
+                    for jj in range(m):
+                        pull += (c[i] - c[jj]) * w[jj]
+                    if pull <= 0:
+                        kn += 1
+            kn = min(max(kn, k_min[j]), k_max[j])
+            if kn == k[j]:
+                active[j] = False
+            else:
+                k[j] = kn
+                moving = True
+        if not moving:
+            break
+        if ekm:
+            for j in range(nb):
+                if active[j]:
+                    y[j] = (a0[j] + p[k[j], j]) / (b0[j] + q[k[j], j])
+        else:
+            switched_mean(c, hi, lo, k, nb, y_new)
+            for j in range(nb):
+                if active[j]:
+                    y[j] = y_new[j]
+
+
+@jit
+def left_switch(c, lo, hi, nb, method, right, k):
+    """k[:nb] = the switch counts of the left endpoint (method numbered as in `CODES`)."""
+    m = c.shape[0]
+    k_min, k_max = np.empty(nb, np.int64), np.empty(nb, np.int64)
+    _bounds(hi, nb, k_min, k_max)
+    y = np.empty(nb)
+    if method == 0:  # KM: start from the midpoints
+        num, den = np.empty(nb), np.empty(nb)
+        for j in range(nb):
+            mid = 0.5 * (lo[0, j] + hi[0, j])
+            num[j] = mid * c[0]
+            den[j] = mid
+        for i in range(1, m):
+            for j in range(nb):
+                mid = 0.5 * (lo[i, j] + hi[i, j])
+                num[j] += mid * c[i]
+                den[j] += mid
+        for j in range(nb):
+            y[j] = num[j] / den[j]
+            k[j] = -1
+        _iterate(c, lo, hi, nb, y, k, k_min, k_max, False, num, den, lo, lo)
+        return
+    a0, b0 = np.empty(nb), np.empty(nb)
+    for j in range(nb):
+        a0[j] = lo[0, j] * c[0]
+        b0[j] = lo[0, j]
+    for i in range(1, m):
+        for j in range(nb):
+            a0[j] += lo[i, j] * c[i]
+            b0[j] += lo[i, j]
+    if method == 1:  # EKM: prefix sums of c (w_hi - w_lo) and (w_hi - w_lo)
+        k0 = m - int(np.floor(m / 1.7 + 0.5)) if right else int(np.floor(m / 2.4 + 0.5))
+        p, q = np.zeros((m + 1, nb)), np.zeros((m + 1, nb))
+        for i in range(m):
+            for j in range(nb):
+                d = hi[i, j] - lo[i, j]
+                p[i + 1, j] = d * c[i] if i == 0 else p[i, j] + d * c[i]
+                q[i + 1, j] = d if i == 0 else q[i, j] + d
+        for j in range(nb):
+            k[j] = min(max(k0, k_min[j]), k_max[j])
+            y[j] = (a0[j] + p[k[j], j]) / (b0[j] + q[k[j], j])
+        _iterate(c, lo, hi, nb, y, k, k_min, k_max, True, a0, b0, p, q)
+        return
+    if method == 2:  # EIASC: switch items to their upper firing one at a time
+        active = np.ones(nb, dtype=np.bool_)
+        for step in range(1, m + 1):
+            for j in range(nb):
+                if active[j]:
+                    d = hi[step - 1, j] - lo[step - 1, j]
+                    a0[j] += c[step - 1] * d
+                    b0[j] += d
+                    k[j] = step
+                    if step < m:
+                        yj = a0[j] / b0[j] if b0[j] > 0 else np.inf
+                        if yj <= c[step] or step >= k_max[j]:
+                            active[j] = False
+        return
+    # exhaustive: y_k = (P_hi[k] + S_lo[k]) / (Q_hi[k] + T_lo[k]) for every k; suffixes summed from the end
+    s, t = np.zeros((m + 1, nb)), np.zeros((m + 1, nb))
+    for i in range(m - 1, -1, -1):
+        for j in range(nb):
+            s[i, j] = lo[i, j] * c[i] if i == m - 1 else s[i + 1, j] + lo[i, j] * c[i]
+            t[i, j] = lo[i, j] if i == m - 1 else t[i + 1, j] + lo[i, j]
+    ph, qh, best = np.zeros(nb), np.zeros(nb), np.empty(nb)
+    for kk in range(m + 1):
+        if kk > 0:
+            for j in range(nb):
+                ph[j] = hi[0, j] * c[0] if kk == 1 else ph[j] + hi[kk - 1, j] * c[kk - 1]
+                qh[j] = hi[0, j] if kk == 1 else qh[j] + hi[kk - 1, j]
+        for j in range(nb):
+            den = qh[j] + t[kk, j]
+            yk = (ph[j] + s[kk, j]) / den if den > 0 else np.inf
+            if kk == 0 or yk < best[j]:
+                best[j] = yk
+                k[j] = kk
+
+
+@jit
+def interval_block(c_lo, c_hi, perm, lo, hi, nb, method, y_l, y_r):
+    """y_l[:nb], y_r[:nb] of a block whose columns all fire; items sorted by `c_lo`, `perm` orders them by
+    `c_hi` (given sorted) for y_r, which is solved as the mirrored left problem."""
+    m = c_lo.shape[0]
+    k = np.empty(nb, np.int64)
+    left_switch(c_lo, lo, hi, nb, method, False, k)
+    switched_mean(c_lo, hi, lo, k, nb, y_l)
+    cm = np.empty(m)
+    lm, hm = np.empty((m, nb)), np.empty((m, nb))
+    for i in range(m):
+        cm[i] = -c_hi[m - 1 - i]
+        src = perm[m - 1 - i]
+        for j in range(nb):
+            lm[i, j] = lo[src, j]
+            hm[i, j] = hi[src, j]
+    left_switch(cm, lm, hm, nb, method, True, k)
+    for j in range(nb):
+        k[j] = m - k[j]
+    for i in range(m):  # back to ascending c_hi: y_r = switched_mean(c_hi, lo, hi, k)
+        src = perm[i]
+        for j in range(nb):
+            lm[i, j] = lo[src, j]
+            hm[i, j] = hi[src, j]
+    switched_mean(c_hi, lm, hm, k, nb, y_r)
