@@ -16,6 +16,7 @@ from rich.markup import escape
 
 import fuzzyrules
 from fuzzyrules.errors import FuzzyRulesError, error
+from fuzzyrules_cli import fmt as fmt_command
 from fuzzyrules_cli import plot, render, simulate
 from fuzzyrules_cli.files import write_atomic
 from fuzzyrules_cli.options import Format, Kind, Reducer
@@ -183,6 +184,7 @@ def _write_batch(values, outputs, bounds, out: Path | None, fmt: Format) -> None
 
 plot.register(app)
 simulate.register(app)
+fmt_command.register(app)
 
 
 def main() -> None:

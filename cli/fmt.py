@@ -1,0 +1,82 @@
+"""`fuzzy fmt`: `.rules` files in the canonical layout (`fuzzyrules.dsl.format`).
+
+`register(app)` adds the command to a typer app (cli/main.py calls it). One file and no flag prints the
+result; `--write` rewrites the files that change (atomically); `--check` writes nothing and lists the
+files that are not formatted. Diagnostics go to stderr, so stdout stays the formatted text.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+from fuzzyrules.dsl.format import format_text
+from fuzzyrules.errors import FuzzyRulesError, error
+from fuzzyrules.loader import MAX_SOURCE_BYTES
+from fuzzyrules_cli import render
+from fuzzyrules_cli.files import write_atomic
+
+EXIT_OK = 0
+EXIT_INVALID_INPUT = 1
+
+
+def _read(path: Path) -> str:
+    """The file's text, line endings untouched (a CRLF file is not in the canonical layout)."""
+    try:
+        if path.stat().st_size > MAX_SOURCE_BYTES:
+            limit = MAX_SOURCE_BYTES // (1024 * 1024)
+            raise FuzzyRulesError([error(f"file is larger than {limit} MiB: {path}", code="io")])
+        return path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise FuzzyRulesError([error(f"no such file: {path}", code="io")]) from None
+    except UnicodeDecodeError as e:
+        raise FuzzyRulesError([error(f"file is not UTF-8 text: {path} ({e.reason} at byte {e.start})",
+                                     code="io")]) from None
+    except OSError as e:
+        raise FuzzyRulesError([error(f"cannot read {path}: {e.strerror or e}", code="io")]) from None
+    except ValueError as e:  # a NUL byte in the path
+        raise FuzzyRulesError([error(f"cannot read {str(path)!r}: {e}", code="io")]) from None
+
+
+def fmt(
+    files: Annotated[list[Path], typer.Argument(help="The .rules files to format.", show_default=False)],
+    write: Annotated[bool, typer.Option("--write", "-w", help="Rewrite files in place, atomically.")] = False,
+    check: Annotated[bool, typer.Option("--check", help="Write nothing; list the files that are not "
+                                        "formatted, exit 1 if any.")] = False,
+) -> None:
+    """Print a .rules file in the canonical layout (whitespace only, comments kept), or rewrite or check."""
+    if write and check:
+        raise typer.BadParameter("give --write or --check, not both")
+    if len(files) > 1 and not (write or check):
+        raise typer.BadParameter("several files need --write or --check", param_hint="FILES")
+    stderr = Console(stderr=True, highlight=False, soft_wrap=False)
+    failed = False
+    for path in files:
+        try:
+            text = _read(path)
+            formatted = format_text(text, str(path))
+        except FuzzyRulesError as e:
+            for d in e.diagnostics:
+                render.diagnostic(stderr, d, e.sources)
+            failed = True
+            continue
+        if check:
+            if formatted != text:
+                typer.echo(str(path))
+                failed = True
+        elif write:
+            if formatted != text:
+                write_atomic(path, formatted)
+                typer.echo(f"reformatted {path}")
+        else:
+            sys.stdout.write(formatted)
+    raise typer.Exit(EXIT_INVALID_INPUT if failed else EXIT_OK)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the `fmt` command to `app`."""
+    app.command("fmt")(fmt)
