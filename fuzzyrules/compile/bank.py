@@ -22,6 +22,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fuzzyrules import _jit
+from fuzzyrules._jit import jit
+
+
+@jit
+def _linear_rows(x, rows, a, ab, d, dc, left_step, right_step, height, scaled, out):
+    """Triangles/trapezoids of a stack, compiled: ``out[rows[g]]`` from ``x[g]`` with the numpy formula."""
+    for g in range(rows.shape[0]):
+        xg = x[g]
+        row = out[rows[g]]
+        for j in range(xg.shape[0]):
+            v = xg[j]
+            rise = (v >= a[g]) * 1.0 if left_step[g] else min(max((v - a[g]) / ab[g], 0.0), 1.0)
+            fall = (v <= d[g]) * 1.0 if right_step[g] else min(max((d[g] - v) / dc[g], 0.0), 1.0)
+            mu = min(rise, fall)
+            row[j] = mu * height[g] + 0.0 if scaled else mu
+
 
 def _vector_kind(shape) -> str | None:
     """The stacked formula that evaluates `shape` exactly, or None."""
@@ -46,6 +63,7 @@ class _Stack:
     params: tuple[np.ndarray, ...]
     height: np.ndarray | None  # None when every height is 1
     steps: tuple[np.ndarray, np.ndarray] | None  # (G, 1) masks of vertical left / right sides, None if none
+    flat: tuple | None = None  # the parameters as (G,) arrays for the compiled path (linear kinds)
 
 
 class MembershipBank:
@@ -100,7 +118,13 @@ class MembershipBank:
                 params = (params[0], np.where(left, 1.0, params[1]), params[2], np.where(right, 1.0, params[3]))
         same = all(v == inputs[0] for v in inputs)
         index = slice(inputs[0], inputs[0] + 1) if same else np.array(inputs, dtype=np.intp)
-        return _Stack(kind, rows, index, params, height, steps)
+        flat = None
+        if kind != "gaussian":
+            no = np.zeros(len(shapes), dtype=bool)
+            flat = (np.arange(rows.start, rows.stop), *(p_.ravel() for p_ in params),
+                    steps[0].ravel() if steps else no, steps[1].ravel() if steps else no,
+                    np.ones(len(shapes)) if height is None else height.ravel(), height is not None)
+        return _Stack(kind, rows, index, params, height, steps, flat)
 
     def evaluate(self, xs: np.ndarray, extra: int = 0) -> np.ndarray:
         """(curves + 1 + extra, N) memberships of inputs `xs` (V, N): curve j in row `position[j]`, then the
@@ -108,6 +132,10 @@ class MembershipBank:
         n = xs.shape[1]
         out = np.empty((self.size + 1 + extra, n))
         for st in self._stacks:
+            if st.flat is not None and _jit.ENABLED:
+                x = np.ascontiguousarray(np.broadcast_to(xs[st.inputs], (st.flat[0].size, n)))
+                _linear_rows(x, *st.flat, out)
+                continue
             x = xs[st.inputs]
             if st.kind == "gaussian":
                 mean, sigma = st.params

@@ -10,7 +10,8 @@ Cost: a query pairs each of the N x R rays (or points) with each of the K = Kc +
 its world, about 30 elementwise float64 operations per pair (N = 1000 robots, R = 24 rays, K = 114: 2.7e6
 pairs, about 0.1 s on one core). Robots are processed in chunks of at most ``max_elements`` pairs (2**17
 by default: about 8 MB peak, and cache-friendlier than one big chunk), so memory stays bounded for any N.
-A robot's result does not depend on the other robots in its chunk.
+A robot's result does not depend on the other robots in its chunk. With the JIT (``fuzzyrules._jit``) both
+queries run compiled, pair by pair (``kernels.py``), with the same results.
 """
 
 from __future__ import annotations
@@ -21,6 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
+
+from fuzzyrules import _jit
+from fuzzyrules.robot import kernels
 
 __all__ = ["MAX_ELEMENTS", "World", "Worlds", "clearance", "ray_cast"]
 
@@ -249,7 +253,11 @@ def clearance(worlds: Worlds, points: ArrayLike, *, max_elements: int = MAX_ELEM
     """
     p = np.asarray(points, dtype=float)
     q = p[:, None] if p.ndim == 2 else p
-    out = _chunked(_signed_distance, worlds, [q], max_elements)
+    if _jit.ENABLED:
+        out = np.empty(q.shape[:2])
+        kernels.signed_distance(*_arrays(worlds), np.ascontiguousarray(q), out)
+    else:
+        out = _chunked(_signed_distance, worlds, [q], max_elements)
     return out[:, 0] if p.ndim == 2 else out
 
 
@@ -297,4 +305,14 @@ def ray_cast(
         (N, R) distances in [0, max_range] [mm].
     """
     o, d = np.asarray(origins, dtype=float), np.asarray(directions, dtype=float)
+    if _jit.ENABLED:
+        out = np.empty(o.shape[:2])
+        kernels.cast(*_arrays(worlds), np.ascontiguousarray(o), np.ascontiguousarray(d), float(max_range), out)
+        return out
     return _chunked(lambda ob, x, u: _cast(ob, x, u, max_range), worlds, [o, d], max_elements)
+
+
+def _arrays(worlds: Worlds) -> tuple[np.ndarray, ...]:
+    """The padded world arrays the compiled kernels take (``kernels.py``)."""
+    return (worlds.circles, worlds.circle_mask, worlds.segments, worlds.segment_mask, worlds.solid_edge,
+            worlds.arena, worlds.index)

@@ -50,33 +50,31 @@ def _bounds(hi, nb, k_min, k_max):
 
 @jit
 def _iterate(c, lo, hi, nb, y, k, k_min, k_max, ekm, a0, b0, p, q):
-    """``karnik_mendel._iterate`` for a block: relocate k from y until no point's k changes."""
+    """``karnik_mendel._iterate`` for a block: relocate k from y until no point's k changes.
+
+    The points still moving are kept in a shrinking index list, as numpy keeps its active columns.
+    """
     m = c.shape[0]
     top = abs(c[0])
     for i in range(1, m):
         top = max(top, abs(c[i]))
     tol = 8.0 * (m + 1) * 2.220446049250313e-16 * top
-    active = np.ones(nb, dtype=np.bool_)
-    count, below, above, k_new = np.empty(nb, np.int64), np.empty(nb, np.int64), np.empty(nb, np.int64), \
-        np.empty(nb, np.int64)
-    y_new = np.empty(nb)
+    active = np.arange(nb)
+    n_active = nb
     w = np.empty(m)
     for _ in range(m + 2):
-        for j in range(nb):
-            count[j] = 0
-            below[j] = 0
-            above[j] = 0
-        for i in range(m):
-            for j in range(nb):
-                count[j] += c[i] <= y[j]
-                below[j] += c[i] < y[j] - tol
-                above[j] += c[i] < y[j] + tol
-        moving = False
-        for j in range(nb):
-            if not active[j]:
-                continue
-            kn = count[j]
-            if below[j] < above[j]:  # some c within rounding of y: decide from the sign of the exact pull
+        if n_active == 0:
+            break
+        kept = 0
+        for q_ in range(n_active):
+            j = active[q_]
+            yj = y[j]
+            kn, below, above = 0, 0, 0
+            for i in range(m):
+                kn += c[i] <= yj
+                below += c[i] < yj - tol
+                above += c[i] < yj + tol
+            if below < above:  # some c within rounding of y: decide from the sign of the exact pull
                 for i in range(m):
                     if k[j] < 0:
                         w[i] = 0.5 * (lo[i, j] + hi[i, j])
@@ -91,21 +89,22 @@ def _iterate(c, lo, hi, nb, y, k, k_min, k_max, ekm, a0, b0, p, q):
                         kn += 1
             kn = min(max(kn, k_min[j]), k_max[j])
             if kn == k[j]:
-                active[j] = False
+                continue
+            k[j] = kn
+            if ekm:
+                y[j] = (a0[j] + p[kn, j]) / (b0[j] + q[kn, j])
             else:
-                k[j] = kn
-                moving = True
-        if not moving:
-            break
-        if ekm:
-            for j in range(nb):
-                if active[j]:
-                    y[j] = (a0[j] + p[k[j], j]) / (b0[j] + q[k[j], j])
-        else:
-            switched_mean(c, hi, lo, k, nb, y_new)
-            for j in range(nb):
-                if active[j]:
-                    y[j] = y_new[j]
+                first = hi[0, j] if kn > 0 else lo[0, j]
+                num = first * c[0]
+                den = first
+                for i in range(1, m):
+                    wi = hi[i, j] if i < kn else lo[i, j]
+                    num += wi * c[i]
+                    den += wi
+                y[j] = num / den
+            active[kept] = j
+            kept += 1
+        n_active = kept
 
 
 @jit
@@ -153,18 +152,24 @@ def left_switch(c, lo, hi, nb, method, right, k):
         _iterate(c, lo, hi, nb, y, k, k_min, k_max, True, a0, b0, p, q)
         return
     if method == 2:  # EIASC: switch items to their upper firing one at a time
-        active = np.ones(nb, dtype=np.bool_)
+        active = np.arange(nb)
+        n_active = nb
         for step in range(1, m + 1):
-            for j in range(nb):
-                if active[j]:
-                    d = hi[step - 1, j] - lo[step - 1, j]
-                    a0[j] += c[step - 1] * d
-                    b0[j] += d
-                    k[j] = step
-                    if step < m:
-                        yj = a0[j] / b0[j] if b0[j] > 0 else np.inf
-                        if yj <= c[step] or step >= k_max[j]:
-                            active[j] = False
+            kept = 0
+            for q_ in range(n_active):
+                j = active[q_]
+                d = hi[step - 1, j] - lo[step - 1, j]
+                a0[j] += c[step - 1] * d
+                b0[j] += d
+                k[j] = step
+                if step < m:
+                    yj = a0[j] / b0[j] if b0[j] > 0 else np.inf
+                    if not (yj <= c[step] or step >= k_max[j]):
+                        active[kept] = j
+                        kept += 1
+            n_active = kept
+            if n_active == 0:
+                break
         return
     # exhaustive: y_k = (P_hi[k] + S_lo[k]) / (Q_hi[k] + T_lo[k]) for every k; suffixes summed from the end
     s, t = np.zeros((m + 1, nb)), np.zeros((m + 1, nb))
