@@ -21,7 +21,7 @@ from fuzzyrules.compile import kernel
 from fuzzyrules.compile.antecedent import Antecedents
 from fuzzyrules.compile.bank import MembershipBank
 from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
-from fuzzyrules.compile.inputs import prepare_inputs
+from fuzzyrules.compile.inputs import prepare_matrix
 from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges, reduce_norm
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
@@ -366,8 +366,8 @@ class ControllerEvaluator:
 
     def _run(self, inputs: Mapping[str, object]):
         """(values, shape, {output: (y_l, y_r)}) with the no-fire policy applied."""
-        values, shape, n = prepare_inputs(inputs, self.inputs, self.universes, self.clamp, self.name)
-        xs = np.stack([values[k] for k in self.inputs]) if self.inputs else np.zeros((0, n))
+        xs, shape, n = prepare_matrix(inputs, self.inputs, self.universes, self.clamp, self.name)
+        values = dict(zip(self.inputs, xs))
         if self.defuzzifier == "centroid":
             w_lo, w_hi = self._fire(self._memberships(xs))
             parts = [self._reduce_centroid(plan, w_lo, w_hi) for plan in self._plans]

@@ -13,10 +13,10 @@ _SCALARS = (float, int, np.floating, np.integer)
 
 
 def _point(inputs: Mapping[str, object], names: tuple[str, ...], universes, clamp: bool):
-    """The fast path for one point given as plain numbers, or None (anything unusual takes the full path)."""
-    if len(inputs) != len(names):
+    """The fast path for one point given as plain numbers: (V, 1) rows, or None (anything else: the full path)."""
+    if len(inputs) != len(names) or not names:
         return None
-    values = {}
+    values = []
     for k in names:
         v = inputs.get(k)
         if not isinstance(v, _SCALARS) or isinstance(v, bool):
@@ -27,8 +27,8 @@ def _point(inputs: Mapping[str, object], names: tuple[str, ...], universes, clam
             if v != v or not clamp:
                 return None
             v = min(max(v, lo), hi)
-        values[k] = np.array([v])
-    return values
+        values.append([v])
+    return np.array(values)
 
 
 def prepare_inputs(inputs: Mapping[str, object], names: tuple[str, ...], universes: dict[str, tuple[float, float]],
@@ -41,6 +41,13 @@ def prepare_inputs(inputs: Mapping[str, object], names: tuple[str, ...], univers
     Returns:
         (values by name, the common shape, N).
     """
+    xs, shape, n = prepare_matrix(inputs, names, universes, clamp, owner)
+    return dict(zip(names, xs)), shape, n
+
+
+def prepare_matrix(inputs: Mapping[str, object], names: tuple[str, ...], universes: dict[str, tuple[float, float]],
+                   clamp: bool, owner: str) -> tuple[np.ndarray, tuple[int, ...], int]:
+    """As `prepare_inputs`, the values stacked as (V, N) rows in the order of `names`."""
     point = _point(inputs, names, universes, clamp)
     if point is not None:
         return point, (), 1
@@ -52,24 +59,29 @@ def prepare_inputs(inputs: Mapping[str, object], names: tuple[str, ...], univers
     if problems:
         raise EvaluationError(problems)
     try:
-        arrays = np.broadcast_arrays(*(np.asarray(inputs[k], dtype=float) for k in names))
+        arrays = [np.asarray(inputs[k], dtype=float) for k in names]
+        if any(a.shape != arrays[0].shape for a in arrays[1:]):
+            arrays = np.broadcast_arrays(*arrays)
     except (TypeError, ValueError) as e:
         raise EvaluationError([error(f"inputs of '{owner}' are not numeric arrays of one shape: {e}")]) from None
     shape = arrays[0].shape if arrays else ()
-    values = {}
-    for k, a in zip(names, arrays):
-        flat = a.reshape(-1)
-        bad = np.isnan(flat)
-        if bad.any():
-            raise EvaluationError([error(f"input '{k}' of '{owner}' is NaN (first at row {int(np.argmax(bad))})")])
-        lo, hi = universes[k]
-        if clamp:
-            flat = np.clip(flat, lo, hi)
-        elif ((flat < lo) | (flat > hi)).any():
-            row = int(np.argmax((flat < lo) | (flat > hi)))
-            raise EvaluationError([error(
-                f"input '{k}' of '{owner}' is {flat[row]:g} at row {row}, outside its universe [{lo:g}, {hi:g}]",
-                None, "clamp inputs to the universe (the default), or widen the universe")])
-        values[k] = flat
     n = int(np.prod(shape)) if shape else 1
-    return values, shape, n
+    if not names:
+        return np.zeros((0, n)), shape, n
+    xs = np.stack([a.reshape(-1) for a in arrays])
+    bad = np.isnan(xs)
+    if bad.any():
+        v, row = np.argwhere(bad)[0]
+        raise EvaluationError([error(f"input '{names[v]}' of '{owner}' is NaN (first at row {row})")])
+    lo = np.array([[universes[k][0]] for k in names])
+    hi = np.array([[universes[k][1]] for k in names])
+    if clamp:
+        return np.clip(xs, lo, hi), shape, n
+    outside = (xs < lo) | (xs > hi)
+    if outside.any():
+        v, row = (int(i) for i in np.argwhere(outside)[0])
+        k, (a, b) = names[v], universes[names[v]]
+        raise EvaluationError([error(
+            f"input '{k}' of '{owner}' is {xs[v, row]:g} at row {row}, outside its universe [{a:g}, {b:g}]",
+            None, "clamp inputs to the universe (the default), or widen the universe")])
+    return xs, shape, n

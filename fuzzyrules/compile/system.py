@@ -59,24 +59,44 @@ class SystemEvaluator:
                 self.evaluators[definition.name] = ControllerEvaluator(definition, kind, **options)
             self.instances[instance.name.name] = (instance, self.evaluators[definition.name])
         self.stages = _stages(system, {name: ev.outputs for name, (_, ev) in self.instances.items()})
+        self._group_cache: list | None = None
+        self._constants: dict[tuple[str, str, int], np.ndarray] = {}
 
     def evaluate_signals(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
         """Every signal: the system inputs and each `instance.output`, shaped like the inputs."""
         values, shape, n = prepare_inputs(inputs, self.inputs, self.universes, self.clamp, self.name)
         signals: dict[str, np.ndarray] = dict(values)
-        for stage in self.stages:
-            groups: dict[str, list[Instance]] = {}
-            for instance in stage:
-                groups.setdefault(instance.controller.name, []).append(instance)
-            for name, members in groups.items():
+        for stage in self._groups:
+            for name, members in stage:
                 ev = self.evaluators[name]
-                stacked = {port: np.concatenate([self._feed(i, port, signals, n) for i in members])
-                           for port in ev.inputs}
+                stacked = {port: self._stacked(name, members, port, signals, n) for port in ev.inputs}
                 out = ev.evaluate(stacked)
                 for g, instance in enumerate(members):
                     for port, y in out.items():
                         signals[f"{instance.name.name}.{port}"] = y[g * n:(g + 1) * n]
         return {k: v.reshape(shape) for k, v in signals.items()}
+
+    @property
+    def _groups(self) -> list[list[tuple[str, list[Instance]]]]:
+        """Per stage, the instances of each controller definition (evaluated as one stacked batch)."""
+        if self._group_cache is None:
+            self._group_cache = []
+            for stage in self.stages:
+                groups: dict[str, list[Instance]] = {}
+                for instance in stage:
+                    groups.setdefault(instance.controller.name, []).append(instance)
+                self._group_cache.append(list(groups.items()))
+        return self._group_cache
+
+    def _stacked(self, name: str, members: list[Instance], port: str, signals, n: int) -> np.ndarray:
+        """One port's input for all members, stacked; constant wires are built once per batch size."""
+        sources = [i.wire(port).source for i in members]
+        if not any(isinstance(src, Signal) for src in sources):
+            key = (name, port, n)
+            if key not in self._constants:
+                self._constants[key] = np.repeat(np.array([float(src) for src in sources]), n)
+            return self._constants[key]
+        return np.concatenate([self._feed(i, port, signals, n) for i in members])
 
     @staticmethod
     def _feed(instance: Instance, port: str, signals: dict[str, np.ndarray], n: int) -> np.ndarray:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fuzzyrules.sim.loop import Options, simulate
-from fuzzyrules.sim.result import APPROACH, TRACK
+from fuzzyrules.sim.result import APPROACH, AVOID, TRACK
 from fuzzyrules.sim.scenario import load_scenario, target_spec
 from fuzzyrules.sim.target import path_points
 
@@ -107,3 +107,17 @@ circles = [[45.0, 0.0, 8.0]]   # 2 mm from the body at the start, dead ahead
     after = result.pose[~result.active[:, 0], 0]  # ticks logged after the collision: the robot stays put
     assert len(after) >= 1 and np.all(after == after[0])
     assert np.hypot(*(after[0, :2] - [45.0, 0.0])) < 8.0 + 35.0  # the body overlaps the disc
+
+
+@pytest.mark.skipif(not __import__("fuzzyrules")._jit.ENABLED, reason="numba is not installed: one path only")
+def test_compiled_and_numpy_simulations_are_bit_identical(scenarios, monkeypatch):
+    from fuzzyrules import _jit
+
+    options = Options(kind="it2", sensor_noise=25.0, wheel_slip=0.02)
+    short = scenarios[1].model_copy(update={"control": scenarios[1].control.model_copy(update={"t_max": 12.0})})
+    compiled = simulate([short, scenarios[2].model_copy(update={"control": short.control})], [3, 4], options)
+    monkeypatch.setattr(_jit, "ENABLED", False)
+    reference = simulate([short, scenarios[2].model_copy(update={"control": short.control})], [3, 4], options)
+    assert np.array_equal(compiled.pose, reference.pose) and np.array_equal(compiled.mode, reference.mode)
+    assert np.array_equal(compiled.sensors, reference.sensors) and compiled.metrics == reference.metrics
+    assert (compiled.mode == AVOID).any()  # an obstacle episode was part of it
