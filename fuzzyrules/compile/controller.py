@@ -22,7 +22,7 @@ from fuzzyrules.compile.antecedent import Antecedents
 from fuzzyrules.compile.bank import MembershipBank
 from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
 from fuzzyrules.compile.inputs import prepare_matrix
-from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges, reduce_norm
+from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.typereduce import centroid_interval
@@ -113,6 +113,14 @@ def _refuse_unchecked(controller: Controller) -> None:
             nodes = [t.shape, t.fou] + ([t.fou.lower, t.fou.upper] if t.fou is not None and t.fou.kind == "explicit" else [])
             if any(node is not None and node._unchecked for node in nodes):
                 raise ValueError(f"term '{t.name}' of '{v.name}' is invalid")
+
+
+def _fold(norm, values: np.ndarray) -> np.ndarray:
+    """Aggregate (B, R, P) implied sets over the rules, in rule order: S(S(a0, a1), a2) ..."""
+    out = values[:, 0]
+    for r in range(1, values.shape[1]):
+        out = norm(out, values[:, r])
+    return out
 
 
 class ControllerEvaluator:
@@ -338,21 +346,32 @@ class ControllerEvaluator:
         return y_l, y_r, fired
 
     def _reduce_centroid(self, plan: OutputPlan, w_lo: np.ndarray, w_hi: np.ndarray):
-        """Mamdani: implication, aggregation over rules, then the (IT2: interval) centroid of the sampled set."""
-        impl, agg = T_NORMS[self.implication], self.aggregation
+        """Mamdani: implication, aggregation over rules, then the (IT2: interval) centroid of the sampled set.
+
+        The centroid's sums run in x order (the compiled kernel's order, so both give the same bits).
+        """
         used = plan.rule_term >= 0
         term_of = plan.rule_term[used]
         n, k, p = w_lo.shape[1], int(used.sum()), plan.x.size
+        if (_jit.ENABLED and not self.interval and k and self.implication in kernel.IMPLICATION_CODES
+                and self.aggregation in kernel.AGGREGATION_CODES):
+            y, fired = np.empty(n), np.empty(n, dtype=bool)
+            kernel.centroid_t1(np.ascontiguousarray(w_lo[used]), term_of, plan.mf_lo, plan.x,
+                               kernel.IMPLICATION_CODES[self.implication], kernel.AGGREGATION_CODES[self.aggregation],
+                               y, fired)
+            return y, y, fired
+        impl, agg = T_NORMS[self.implication], self.aggregation
         chunk = max(1, CHUNK_ELEMENTS // max(1, k * p))
         y_l, y_r = np.full(n, np.nan), np.full(n, np.nan)
         fired = np.zeros(n, dtype=bool)
+        in_order = lambda a: np.cumsum(a, axis=1)[:, -1]  # noqa: E731  (strictly left to right)
         for start in range(0, n, chunk):
             rows = slice(start, start + chunk)
             sets = []
             for w, mf in ((w_lo, plan.mf_lo), (w_hi, plan.mf_hi)) if self.interval else ((w_lo, plan.mf_lo),):
                 clipped = impl(w[used][:, rows].T[:, :, None], mf[term_of][None, :, :])
-                sets.append(reduce_norm(S_NORMS, agg, clipped, axis=1) if k else np.zeros((clipped.shape[0], p)))
-            mass = sets[-1].sum(axis=1)
+                sets.append(_fold(S_NORMS[agg], clipped) if k else np.zeros((clipped.shape[0], p)))
+            mass = in_order(sets[-1])
             ok = mass > 0
             fired[rows] = ok
             if self.interval:
@@ -360,7 +379,7 @@ class ControllerEvaluator:
                 y_l[rows], y_r[rows] = np.where(ok, iv.y_l, np.nan), np.where(ok, iv.y_r, np.nan)
             else:
                 with np.errstate(invalid="ignore", divide="ignore"):
-                    y_l[rows] = np.where(ok, (sets[0] * plan.x).sum(axis=1) / mass, np.nan)
+                    y_l[rows] = np.where(ok, in_order(sets[0] * plan.x) / mass, np.nan)
                 y_r[rows] = y_l[rows]
         return y_l, y_r, fired
 

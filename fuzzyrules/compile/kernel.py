@@ -166,3 +166,40 @@ def cos_from_firing(w_lo, w_hi, interval_type, method, item_start, rule_start, r
                 b_hi[r, j] = w_hi[r, start + j]
         _reduce_block(b_lo, b_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
                       start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, y_l, y_r, fired)
+
+
+IMPLICATION_CODES = {"min": 0, "product": 1}
+AGGREGATION_CODES = {"max": 0, "sum": 1, "probor": 2}
+"""The implications and aggregations the Mamdani kernel knows; others run in numpy."""
+
+
+@jit
+def centroid_t1(w, term_of, mf, x, implication, aggregation, y, fired):
+    """T1 Mamdani: y[n] = sum_p a(x_p) x_p / sum_p a(x_p), a = S_r T(w[r, n], mf[term_of[r]]), sums in x order.
+
+    `w` holds the firing (R, N) of the rules concluding this output (in rule order, `term_of` their terms).
+    """
+    n_rules, n_points = w.shape
+    agg = np.empty(x.shape[0])
+    for n in range(n_points):
+        for r in range(n_rules):
+            wr = w[r, n]
+            row = mf[term_of[r]]
+            for p in range(x.shape[0]):
+                a = min(wr, row[p]) if implication == 0 else wr * row[p]
+                if r == 0:
+                    agg[p] = a
+                elif aggregation == 0:
+                    agg[p] = max(agg[p], a)
+                elif aggregation == 1:
+                    agg[p] = agg[p] + a
+                else:
+                    agg[p] = agg[p] + a - agg[p] * a
+        num = agg[0] * x[0]
+        den = agg[0]
+        for p in range(1, x.shape[0]):
+            num += agg[p] * x[p]
+            den += agg[p]
+        ok = den > 0
+        fired[n] = ok
+        y[n] = num / den if ok else np.nan

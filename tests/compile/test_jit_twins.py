@@ -114,3 +114,16 @@ def test_km_and_exhaustive_agree_to_1e_12_through_the_kernel():
         for out in want:
             np.testing.assert_allclose(got[out][0], want[out][0], rtol=0, atol=1e-12 * 100)
             np.testing.assert_allclose(got[out][1], want[out][1], rtol=0, atol=1e-12 * 100)
+
+
+@pytest.mark.parametrize("implication", ["min", "product"])
+@pytest.mark.parametrize("aggregation", ["max", "sum", "probor"])
+def test_compiled_and_numpy_mamdani_are_bit_identical(monkeypatch, implication, aggregation):
+    text = (ROOT / "tests/cases/tipper.rules").read_text()
+    text = text.replace("implication min", f"implication {implication}").replace(
+        "aggregation max", f"aggregation {aggregation}").replace("resolution: 101", "resolution: 1000")
+    ev = compile_(fuzzyrules.loads(text), "tipper", "t1")
+    inputs = _random_inputs(ev, 500, seed=11)
+    compiled = ev.evaluate(inputs)["tip"]
+    _numpy_path(monkeypatch)
+    np.testing.assert_array_equal(compiled, ev.evaluate(inputs)["tip"])
