@@ -27,17 +27,29 @@ from fuzzyrules._jit import jit
 
 
 @jit
-def _linear_rows(x, rows, a, ab, d, dc, left_step, right_step, height, scaled, out):
-    """Triangles/trapezoids of a stack, compiled: ``out[rows[g]]`` from ``x[g]`` with the numpy formula."""
+def _fill(xs, out, rows, inputs, a, ab, d, dc, left_step, right_step, height, scaled, g_rows, g_inputs, g_mean,
+          g_sigma):
+    """The compiled part of `MembershipBank.evaluate`, with the numpy formulas.
+
+    Linear curves (triangles, trapezoids) are finished in ``out[rows[g]]``; gaussian rows receive their
+    exponent ``-0.5 z^2``, which the caller exponentiates with numpy (libm's exp differs in the last bit).
+    """
+    n = xs.shape[1]
     for g in range(rows.shape[0]):
-        xg = x[g]
+        x = xs[inputs[g]]
         row = out[rows[g]]
-        for j in range(xg.shape[0]):
-            v = xg[j]
+        for j in range(n):
+            v = x[j]
             rise = (v >= a[g]) * 1.0 if left_step[g] else min(max((v - a[g]) / ab[g], 0.0), 1.0)
             fall = (v <= d[g]) * 1.0 if right_step[g] else min(max((d[g] - v) / dc[g], 0.0), 1.0)
             mu = min(rise, fall)
             row[j] = mu * height[g] + 0.0 if scaled else mu
+    for g in range(g_rows.shape[0]):
+        x = xs[g_inputs[g]]
+        row = out[g_rows[g]]
+        for j in range(n):
+            z = (x[j] - g_mean[g]) / g_sigma[g]
+            row[j] = -0.5 * (z * z)
 
 
 def _vector_kind(shape) -> str | None:
@@ -63,7 +75,7 @@ class _Stack:
     params: tuple[np.ndarray, ...]
     height: np.ndarray | None  # None when every height is 1
     steps: tuple[np.ndarray, np.ndarray] | None  # (G, 1) masks of vertical left / right sides, None if none
-    flat: tuple | None = None  # the parameters as (G,) arrays for the compiled path (linear kinds)
+    per_curve: np.ndarray  # (G,) input index of each curve
 
 
 class MembershipBank:
@@ -96,6 +108,7 @@ class MembershipBank:
         """The row of all ones (the padding literal of short conjunctions)."""
         self.position = np.empty(len(curves), dtype=np.intp)
         self.position[np.array(order, dtype=np.intp)] = np.arange(len(order))
+        self._tables, self._gauss = self._compiled_tables()
 
     @staticmethod
     def _stack(kind: str, rows: slice, inputs: list[int], shapes: list) -> _Stack:
@@ -118,24 +131,43 @@ class MembershipBank:
                 params = (params[0], np.where(left, 1.0, params[1]), params[2], np.where(right, 1.0, params[3]))
         same = all(v == inputs[0] for v in inputs)
         index = slice(inputs[0], inputs[0] + 1) if same else np.array(inputs, dtype=np.intp)
-        flat = None
-        if kind != "gaussian":
-            no = np.zeros(len(shapes), dtype=bool)
-            flat = (np.arange(rows.start, rows.stop), *(p_.ravel() for p_ in params),
-                    steps[0].ravel() if steps else no, steps[1].ravel() if steps else no,
-                    np.ones(len(shapes)) if height is None else height.ravel(), height is not None)
-        return _Stack(kind, rows, index, params, height, steps, flat)
+        return _Stack(kind, rows, index, params, height, steps, np.array(inputs, dtype=np.intp))
+
+    def _compiled_tables(self) -> tuple:
+        """The stacks as flat arrays for `_fill`: linear curves, then gaussian ones (one row slice)."""
+        lin = [st for st in self._stacks if st.kind != "gaussian"]
+        gauss = [st for st in self._stacks if st.kind == "gaussian"]
+        cat = lambda parts, dtype=float: np.concatenate(parts + [np.zeros(0, dtype)]).astype(dtype)  # noqa: E731
+        no = [np.zeros(st.per_curve.size, dtype=bool) for st in lin]
+        lin_tables = (
+            cat([np.arange(st.rows.start, st.rows.stop) for st in lin], np.intp),
+            cat([st.per_curve for st in lin], np.intp),
+            *(cat([st.params[i].ravel() for st in lin]) for i in range(4)),
+            cat([st.steps[0].ravel() if st.steps else z for st, z in zip(lin, no)], bool),
+            cat([st.steps[1].ravel() if st.steps else z for st, z in zip(lin, no)], bool),
+            cat([np.ones(st.per_curve.size) if st.height is None else st.height.ravel() for st in lin]),
+            any(st.height is not None for st in lin),
+        )
+        g = gauss[0] if gauss else None  # all gaussians form one stack
+        gauss_tables = (
+            np.arange(g.rows.start, g.rows.stop) if g else np.zeros(0, np.intp),
+            g.per_curve if g else np.zeros(0, np.intp),
+            g.params[0].ravel() if g else np.zeros(0), g.params[1].ravel() if g else np.zeros(0),
+        )
+        return (*lin_tables, *gauss_tables), g
 
     def evaluate(self, xs: np.ndarray, extra: int = 0) -> np.ndarray:
         """(curves + 1 + extra, N) memberships of inputs `xs` (V, N): curve j in row `position[j]`, then the
         ones row, then `extra` rows left for the caller (hedged literals)."""
         n = xs.shape[1]
         out = np.empty((self.size + 1 + extra, n))
-        for st in self._stacks:
-            if st.flat is not None and _jit.ENABLED:
-                x = np.ascontiguousarray(np.broadcast_to(xs[st.inputs], (st.flat[0].size, n)))
-                _linear_rows(x, *st.flat, out)
-                continue
+        if _jit.ENABLED and self._stacks:
+            _fill(xs, out, *self._tables)
+            if self._gauss is not None:
+                g = self._gauss
+                mu = np.exp(out[g.rows])
+                out[g.rows] = mu if g.height is None else mu * g.height + 0.0
+        for st in self._stacks if not _jit.ENABLED else ():
             x = xs[st.inputs]
             if st.kind == "gaussian":
                 mean, sigma = st.params

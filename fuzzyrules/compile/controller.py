@@ -275,6 +275,7 @@ class ControllerEvaluator:
                        and a.t_norm in kernel.T_NORM_CODES)
         self._conj_lo = np.ascontiguousarray(self._lit_lo[a.conjunction_index])
         self._conj_hi = np.ascontiguousarray(self._lit_hi[a.conjunction_index])
+        self._firing_args = (kernel.T_NORM_CODES.get(a.t_norm, -1), a.weights, bool(np.any(a.weights != 1.0)))
         if self.defuzzifier == "centroid":
             return
         plans = self._plans
@@ -337,9 +338,7 @@ class ControllerEvaluator:
         tables = (self.interval, self._method, self._item_start, self._rule_start, self._rule_index, self._c_lo,
                   self._c_hi_sorted, self._perm, y_l, y_r, fired)
         if self._fused:
-            a = self.antecedents
-            kernel.cos_from_literals(rows, self._conj_lo, self._conj_hi, kernel.T_NORM_CODES[a.t_norm], a.weights,
-                                     bool(np.any(a.weights != 1.0)), *tables)
+            kernel.cos_from_literals(rows, self._conj_lo, self._conj_hi, *self._firing_args, *tables)
         else:
             w_lo, w_hi = self._fire(rows)
             kernel.cos_from_firing(w_lo, w_hi, *tables)
@@ -384,23 +383,24 @@ class ControllerEvaluator:
         return y_l, y_r, fired
 
     def _run(self, inputs: Mapping[str, object]):
-        """(values, shape, {output: (y_l, y_r)}) with the no-fire policy applied."""
+        """(values, shape, y_l, y_r) with the no-fire policy applied; y_l, y_r are (outputs, N)."""
         xs, shape, n = prepare_matrix(inputs, self.inputs, self.universes, self.clamp, self.name)
-        values = dict(zip(self.inputs, xs))
         if self.defuzzifier == "centroid":
             w_lo, w_hi = self._fire(self._memberships(xs))
-            parts = [self._reduce_centroid(plan, w_lo, w_hi) for plan in self._plans]
-        else:
-            # chunks keep the membership rows and firing in cache; every point is computed the same way
-            out = [self._cos(self._memberships(xs[:, s:s + COS_CHUNK])) for s in range(0, max(n, 1), COS_CHUNK)]
-            y_l, y_r, fired = (np.concatenate(parts, axis=1) if len(out) > 1 else parts[0] for parts in zip(*out))
-            parts = list(zip(y_l, y_r, fired))
-        results = {}
-        for plan, (y_l, y_r, fired) in zip(self._plans, parts):
-            if not fired.all():
-                y_l, y_r = self._no_fire(plan, y_l, y_r, fired, values)
-            results[plan.name] = (y_l, y_r)
-        return values, shape, results
+            y_l, y_r, fired = (np.array(part).reshape(len(self._plans), n) for part in
+                               zip(*(self._reduce_centroid(plan, w_lo, w_hi) for plan in self._plans)))
+        elif n <= COS_CHUNK:
+            y_l, y_r, fired = self._cos(self._memberships(xs))
+        else:  # chunks keep the membership rows and firing in cache; every point is computed the same way
+            out = [self._cos(self._memberships(np.ascontiguousarray(xs[:, s:s + COS_CHUNK])))
+                   for s in range(0, n, COS_CHUNK)]
+            y_l, y_r, fired = (np.concatenate(parts, axis=1) for parts in zip(*out))
+        values = dict(zip(self.inputs, xs))
+        if not fired.all():
+            for o, plan in enumerate(self._plans):
+                if not fired[o].all():
+                    y_l[o], y_r[o] = self._no_fire(plan, y_l[o], y_r[o], fired[o], values)
+        return values, shape, y_l, y_r
 
     def _no_fire(self, plan: OutputPlan, y_l, y_r, fired, values):
         if plan.default is None:
@@ -413,21 +413,20 @@ class ControllerEvaluator:
 
     def evaluate(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
         """Crisp outputs by name, shaped like the inputs (IT2: (y_l + y_r) / 2)."""
-        _, shape, results = self._run(inputs)
-        if not self.interval:
-            return {name: y_l.reshape(shape) for name, (y_l, _) in results.items()}
-        return {name: (0.5 * (y_l + y_r)).reshape(shape) for name, (y_l, y_r) in results.items()}
+        _, shape, y_l, y_r = self._run(inputs)
+        y = y_l if not self.interval else 0.5 * (y_l + y_r)
+        return {name: y[o].reshape(shape) for o, name in enumerate(self.outputs)}
 
     def evaluate_interval(self, inputs: Mapping[str, object]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """[y_l, y_r] per output (T1, or IT2 without footprint: y_l == y_r)."""
-        _, shape, results = self._run(inputs)
-        return {name: (y_l.reshape(shape), y_r.reshape(shape)) for name, (y_l, y_r) in results.items()}
+        _, shape, y_l, y_r = self._run(inputs)
+        return {name: (y_l[o].reshape(shape), y_r[o].reshape(shape)) for o, name in enumerate(self.outputs)}
 
     def explain(self, point: Mapping[str, float]) -> Explanation:
         """Memberships, rule firings, consequent items, switch points and [y_l, y_r] for one input point."""
         from fuzzyrules.model.render import render_rule
 
-        values, shape, results = self._run(point)
+        values, shape, y_ls, y_rs = self._run(point)
         if int(np.prod(shape)) != 1:
             raise EvaluationError([error("explain takes one input point (scalars), got a batch")])
         rows = self._memberships(np.stack([values[k] for k in self.inputs]))
@@ -437,8 +436,8 @@ class ControllerEvaluator:
             grouped.setdefault(var, {})[term] = (float(rows[lo, 0]), float(rows[hi, 0]))
         rules = tuple((r, render_rule(rule), float(w_lo[r, 0]), float(w_hi[r, 0])) for r, rule in enumerate(self.rules))
         outputs = {}
-        for plan in self._plans:
-            y_l, y_r = results[plan.name]
+        for o, plan in enumerate(self._plans):
+            y_l, y_r = y_ls[o], y_rs[o]
             fired = bool(np.any(w_hi[plan.rule_term >= 0, 0] > 0)) if plan.x is None else bool(np.isfinite(y_l[0]))
             items, left, right = (), None, None
             if plan.x is None:

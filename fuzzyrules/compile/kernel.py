@@ -22,24 +22,34 @@ from fuzzyrules.typereduce.block import interval_block
 T_NORM_CODES = {"min": 0, "product": 1}
 """The t-norms the fused kernel folds itself; other t-norms fire in numpy first."""
 
-BLOCK = 1024
+BLOCK = 512
 
 
 @jit
 def _fire_block(rows, conj, t_norm, weights, weighted, start, nb, w):
     """w[r, :nb] = T_k rows[conj[r, k], start:start + nb] (times the rule weight), folded left to right."""
+    width = conj.shape[1]
     for r in range(conj.shape[0]):
-        first = conj[r, 0]
-        for j in range(nb):
-            w[r, j] = rows[first, start + j]
-        for k in range(1, conj.shape[1]):
-            row = conj[r, k]
+        first = rows[conj[r, 0]]
+        if width == 1:
+            for j in range(nb):
+                w[r, j] = first[start + j]
+        else:  # the first two conjuncts in one pass
+            second = rows[conj[r, 1]]
             if t_norm == 1:
                 for j in range(nb):
-                    w[r, j] = w[r, j] * rows[row, start + j]
+                    w[r, j] = first[start + j] * second[start + j]
             else:
                 for j in range(nb):
-                    w[r, j] = min(w[r, j], rows[row, start + j])
+                    w[r, j] = min(first[start + j], second[start + j])
+        for k in range(2, width):
+            row = rows[conj[r, k]]
+            if t_norm == 1:
+                for j in range(nb):
+                    w[r, j] = w[r, j] * row[start + j]
+            else:
+                for j in range(nb):
+                    w[r, j] = min(w[r, j], row[start + j])
         if weighted:
             for j in range(nb):
                 w[r, j] = w[r, j] * weights[r]
@@ -133,11 +143,12 @@ def cos_from_literals(rows, conj_lo, conj_hi, t_norm, weights, weighted, interva
     """
     n_rules = conj_lo.shape[0]
     m = _widest_jit(item_start)
-    w_lo, w_hi = np.empty((n_rules, BLOCK)), np.empty((n_rules, BLOCK))
-    f_lo, f_hi, total = np.empty((m, BLOCK)), np.empty((m, BLOCK)), np.empty(BLOCK)
-    col_lo, col_hi = np.empty((m, BLOCK)), np.empty((m, BLOCK))
-    index, out_l, out_r = np.empty(BLOCK, np.int64), np.empty(BLOCK), np.empty(BLOCK)
     n = rows.shape[1]
+    size = max(1, min(BLOCK, n))  # one point needs no block-sized scratch
+    w_lo, w_hi = np.empty((n_rules, size)), np.empty((n_rules, size))
+    f_lo, f_hi, total = np.empty((m, size)), np.empty((m, size)), np.empty(size)
+    col_lo, col_hi = np.empty((m, size)), np.empty((m, size))
+    index, out_l, out_r = np.empty(size, np.int64), np.empty(size), np.empty(size)
     for start in range(0, n, BLOCK):
         nb = min(BLOCK, n - start)
         _fire_block(rows, conj_lo, t_norm, weights, weighted, start, nb, w_lo)
@@ -153,11 +164,12 @@ def cos_from_firing(w_lo, w_hi, interval_type, method, item_start, rule_start, r
     """Reduce each output from rule firing (R, N) computed elsewhere (rules with `or`, other t-norms)."""
     n_rules = w_lo.shape[0]
     m = _widest_jit(item_start)
-    b_lo, b_hi = np.empty((n_rules, BLOCK)), np.empty((n_rules, BLOCK))
-    f_lo, f_hi, total = np.empty((m, BLOCK)), np.empty((m, BLOCK)), np.empty(BLOCK)
-    col_lo, col_hi = np.empty((m, BLOCK)), np.empty((m, BLOCK))
-    index, out_l, out_r = np.empty(BLOCK, np.int64), np.empty(BLOCK), np.empty(BLOCK)
     n = w_lo.shape[1]
+    size = max(1, min(BLOCK, n))
+    b_lo, b_hi = np.empty((n_rules, size)), np.empty((n_rules, size))
+    f_lo, f_hi, total = np.empty((m, size)), np.empty((m, size)), np.empty(size)
+    col_lo, col_hi = np.empty((m, size)), np.empty((m, size))
+    index, out_l, out_r = np.empty(size, np.int64), np.empty(size), np.empty(size)
     for start in range(0, n, BLOCK):
         nb = min(BLOCK, n - start)
         for r in range(n_rules):
