@@ -38,17 +38,24 @@ def _fill(xs, out, rows, inputs, a, ab, d, dc, left_step, right_step, height, sc
     for g in range(rows.shape[0]):
         x = xs[inputs[g]]
         row = out[rows[g]]
+        ag, abg, dg, dcg, hg = a[g], ab[g], d[g], dc[g], height[g]
+        if not left_step[g] and not right_step[g] and not scaled:  # the common case, branch free
+            for j in range(n):
+                v = x[j]
+                row[j] = min(min(max((v - ag) / abg, 0.0), 1.0), min(max((dg - v) / dcg, 0.0), 1.0))
+            continue
         for j in range(n):
             v = x[j]
-            rise = (v >= a[g]) * 1.0 if left_step[g] else min(max((v - a[g]) / ab[g], 0.0), 1.0)
-            fall = (v <= d[g]) * 1.0 if right_step[g] else min(max((d[g] - v) / dc[g], 0.0), 1.0)
+            rise = (v >= ag) * 1.0 if left_step[g] else min(max((v - ag) / abg, 0.0), 1.0)
+            fall = (v <= dg) * 1.0 if right_step[g] else min(max((dg - v) / dcg, 0.0), 1.0)
             mu = min(rise, fall)
-            row[j] = mu * height[g] + 0.0 if scaled else mu
+            row[j] = mu * hg + 0.0 if scaled else mu
     for g in range(g_rows.shape[0]):
         x = xs[g_inputs[g]]
         row = out[g_rows[g]]
+        mean, sigma = g_mean[g], g_sigma[g]
         for j in range(n):
-            z = (x[j] - g_mean[g]) / g_sigma[g]
+            z = (x[j] - mean) / sigma
             row[j] = -0.5 * (z * z)
 
 
@@ -165,8 +172,9 @@ class MembershipBank:
             _fill(xs, out, *self._tables)
             if self._gauss is not None:
                 g = self._gauss
-                mu = np.exp(out[g.rows])
-                out[g.rows] = mu if g.height is None else mu * g.height + 0.0
+                np.exp(out[g.rows], out=out[g.rows])
+                if g.height is not None:
+                    out[g.rows] = out[g.rows] * g.height + 0.0
         for st in self._stacks if not _jit.ENABLED else ():
             x = xs[st.inputs]
             if st.kind == "gaussian":
