@@ -35,7 +35,7 @@ QUICK = cases.Settings(batch=10_000, repeats=3, budget=0.1)
 def _parse(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="smoke run (~30 s): 1e4 points, 3 repeats, 20 seeds")
-    p.add_argument("--seeds", type=int, default=None, help="robots per simulation batch (default 200, quick 20)")
+    p.add_argument("--seeds", type=int, default=None, help="robots per simulation batch (default 1000: the issue's study, measured; quick 20)")
     p.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write every figure here")
     p.add_argument("--cases", default="1,2,3,4", help="comma-separated subset of the cases 1-4")
     args = p.parse_args(argv)
@@ -128,7 +128,7 @@ def _row_json(r: cases.Row) -> dict:
 def main(argv: list[str] | None = None) -> int:
     args = _parse(argv)
     settings = QUICK if args.quick else DEFAULT
-    seeds = args.seeds or (20 if args.quick else 200)
+    seeds = args.seeds or (20 if args.quick else 1000)
     wanted = {c.strip() for c in args.cases.split(",")}
     console = Console(highlight=False)
     if not console.is_terminal:
@@ -165,8 +165,10 @@ def main(argv: list[str] | None = None) -> int:
                       "cpu = process CPU time / wall time (below 100 %: the run waited for a core)\n")
     if single or batches:
         console.print(_sim_table(single, batches))
-        console.print(f"  projected {sim_bench.PROJECTED_SEEDS} seeds x 3 scenarios x 2 types: {projected:.0f} s "
-                      f"({projected / 60:.1f} min), scaled linearly from the {seeds}-seed batches (an upper bound: the cost per robot falls with the batch)\n"
+        how = ("measured: the sum of the six batches above" if seeds == sim_bench.PROJECTED_SEEDS else
+               f"scaled linearly from the {seeds}-seed batches (an upper bound: the cost per robot falls with the batch)")
+        console.print(f"  {sim_bench.PROJECTED_SEEDS} seeds x 3 scenarios x 2 types: {projected:.0f} s "
+                      f"({projected / 60:.1f} min), {how}\n"
                       "  one robot: simulate() wall time, loading and compiling both .rules files included, imports excluded\n")
 
     failures = [f"{r.case} / {r.engine} / {r.mode}: max |diff| {r.diff:.3g}" for r in rows if r.passed is False]

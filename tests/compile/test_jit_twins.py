@@ -127,3 +127,14 @@ def test_compiled_and_numpy_mamdani_are_bit_identical(monkeypatch, implication, 
     compiled = ev.evaluate(inputs)["tip"]
     _numpy_path(monkeypatch)
     np.testing.assert_array_equal(compiled, ev.evaluate(inputs)["tip"])
+
+
+def test_fuzzyrules_jit_0_selects_the_numpy_path():
+    import os
+    import subprocess
+    import sys
+
+    code = "import fuzzyrules._jit as j; print(j.ENABLED)"
+    env = {**os.environ, "FUZZYRULES_JIT": "0"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
