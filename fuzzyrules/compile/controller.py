@@ -288,6 +288,9 @@ class ControllerEvaluator:
         self._c_hi_sorted = np.concatenate([p.c_hi[p.perm] for p in plans] + [np.zeros(0)])
         self._perm = np.concatenate([p.perm for p in plans] + [np.zeros(0, dtype=np.intp)]).astype(np.intp)
         self._method = CODES[self.reducer]
+        self._tables = (self.interval, self._method, self._item_start, self._rule_start, self._rule_index,
+                        self._c_lo, self._c_hi_sorted, self._perm)
+        self._fused_args = (self._conj_lo, self._conj_hi, *self._firing_args, *self._tables)
 
     # ------------------------------------------------------------ evaluation
     def _memberships(self, xs: np.ndarray) -> np.ndarray:
@@ -333,16 +336,14 @@ class ControllerEvaluator:
             w_lo, w_hi = self._fire(rows)
             parts = [self._cos_numpy(w_lo, w_hi, plan)[:3] for plan in self._plans]
             return tuple(np.array([p[i] for p in parts]).reshape(len(parts), n) for i in range(3))
-        y_l, y_r = np.empty((len(self._plans), n)), np.empty((len(self._plans), n))
+        y = np.empty((2, len(self._plans), n))
         fired = np.empty((len(self._plans), n), dtype=bool)
-        tables = (self.interval, self._method, self._item_start, self._rule_start, self._rule_index, self._c_lo,
-                  self._c_hi_sorted, self._perm, y_l, y_r, fired)
         if self._fused:
-            kernel.cos_from_literals(rows, self._conj_lo, self._conj_hi, *self._firing_args, *tables)
+            kernel.cos_from_literals(rows, *self._fused_args, y[0], y[1], fired)
         else:
             w_lo, w_hi = self._fire(rows)
-            kernel.cos_from_firing(w_lo, w_hi, *tables)
-        return y_l, y_r, fired
+            kernel.cos_from_firing(w_lo, w_hi, *self._tables, y[0], y[1], fired)
+        return y[0], y[1], fired
 
     def _reduce_centroid(self, plan: OutputPlan, w_lo: np.ndarray, w_hi: np.ndarray):
         """Mamdani: implication, aggregation over rules, then the (IT2: interval) centroid of the sampled set.

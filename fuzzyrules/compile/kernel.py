@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from fuzzyrules._jit import jit
-from fuzzyrules.typereduce.block import interval_block
+from fuzzyrules.typereduce.block import interval_block, workspace
 
 T_NORM_CODES = {"min": 0, "product": 1}
 """The t-norms the fused kernel folds itself; other t-norms fire in numpy first."""
@@ -71,7 +71,7 @@ def _group_block(w, a, m, rule_start, rule_index, nb, f):
 
 @jit
 def _reduce_block(w_lo, w_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
-                  start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, y_l, y_r, fired):
+                  start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, scratch, y_l, y_r, fired):
     for o in range(item_start.shape[0] - 1):
         a, b = item_start[o], item_start[o + 1]
         m = b - a
@@ -117,7 +117,7 @@ def _reduce_block(w_lo, w_hi, interval_type, method, item_start, rule_start, rul
                 col_hi[i, q] = f_hi[i, index[q]]
         if alive:
             interval_block(c_lo[a:b], c_hi[a:b], perm[a:b], col_lo[:m, :alive], col_hi[:m, :alive], alive, method,
-                           out_l, out_r)
+                           out_l, out_r, scratch)
             for q in range(alive):
                 y_l[o, start + index[q]] = out_l[q]
                 y_r[o, start + index[q]] = out_r[q]
@@ -149,13 +149,14 @@ def cos_from_literals(rows, conj_lo, conj_hi, t_norm, weights, weighted, interva
     f_lo, f_hi, total = np.empty((m, size)), np.empty((m, size)), np.empty(size)
     col_lo, col_hi = np.empty((m, size)), np.empty((m, size))
     index, out_l, out_r = np.empty(size, np.int64), np.empty(size), np.empty(size)
+    scratch = workspace(m, size)
     for start in range(0, n, BLOCK):
         nb = min(BLOCK, n - start)
         _fire_block(rows, conj_lo, t_norm, weights, weighted, start, nb, w_lo)
         if interval_type:
             _fire_block(rows, conj_hi, t_norm, weights, weighted, start, nb, w_hi)
         _reduce_block(w_lo, w_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
-                      start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, y_l, y_r, fired)
+                      start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, scratch, y_l, y_r, fired)
 
 
 @jit
@@ -170,6 +171,7 @@ def cos_from_firing(w_lo, w_hi, interval_type, method, item_start, rule_start, r
     f_lo, f_hi, total = np.empty((m, size)), np.empty((m, size)), np.empty(size)
     col_lo, col_hi = np.empty((m, size)), np.empty((m, size))
     index, out_l, out_r = np.empty(size, np.int64), np.empty(size), np.empty(size)
+    scratch = workspace(m, size)
     for start in range(0, n, BLOCK):
         nb = min(BLOCK, n - start)
         for r in range(n_rules):
@@ -177,7 +179,7 @@ def cos_from_firing(w_lo, w_hi, interval_type, method, item_start, rule_start, r
                 b_lo[r, j] = w_lo[r, start + j]
                 b_hi[r, j] = w_hi[r, start + j]
         _reduce_block(b_lo, b_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
-                      start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, y_l, y_r, fired)
+                      start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, scratch, y_l, y_r, fired)
 
 
 IMPLICATION_CODES = {"min": 0, "product": 1}

@@ -18,10 +18,10 @@ CODES = {"km": 0, "ekm": 1, "eiasc": 2, "exhaustive": 3}
 
 
 @jit
-def switched_mean(c, first, rest, k, nb, y):
+def switched_mean(c, first, rest, k, nb, y, ws):
     """y[j] = mean with items ``0..k[j]-1`` weighted by `first`, the others by `rest` (eqs. 8-9)."""
     m = c.shape[0]
-    num, den = np.empty(nb), np.empty(nb)
+    num, den = ws[4], ws[5]
     for j in range(nb):
         w = first[0, j] if k[j] > 0 else rest[0, j]
         num[j] = w * c[0]
@@ -49,7 +49,7 @@ def _bounds(hi, nb, k_min, k_max):
 
 
 @jit
-def _iterate(c, lo, hi, nb, y, k, k_min, k_max, ekm, a0, b0, p, q):
+def _iterate(c, lo, hi, nb, y, k, k_min, k_max, ekm, a0, b0, p, q, active, w):
     """``karnik_mendel._iterate`` for a block: relocate k from y until no point's k changes.
 
     The points still moving are kept in a shrinking index list, as numpy keeps its active columns.
@@ -59,9 +59,9 @@ def _iterate(c, lo, hi, nb, y, k, k_min, k_max, ekm, a0, b0, p, q):
     for i in range(1, m):
         top = max(top, abs(c[i]))
     tol = 8.0 * (m + 1) * 2.220446049250313e-16 * top
-    active = np.arange(nb)
+    for j in range(nb):
+        active[j] = j
     n_active = nb
-    w = np.empty(m)
     for _ in range(m + 2):
         if n_active == 0:
             break
@@ -108,14 +108,17 @@ def _iterate(c, lo, hi, nb, y, k, k_min, k_max, ekm, a0, b0, p, q):
 
 
 @jit
-def left_switch(c, lo, hi, nb, method, right, k):
-    """k[:nb] = the switch counts of the left endpoint (method numbered as in `CODES`)."""
+def left_switch(c, lo, hi, nb, method, right, k, ws, iws, ws2, wm):
+    """k[:nb] = the switch counts of the left endpoint (method numbered as in `CODES`).
+
+    Scratch (no allocation per call): `ws` (9, B) and `iws` (3, B) rows, `ws2` (2, M + 1, B), `wm` (M,).
+    """
     m = c.shape[0]
-    k_min, k_max = np.empty(nb, np.int64), np.empty(nb, np.int64)
+    k_min, k_max = iws[0], iws[1]
     _bounds(hi, nb, k_min, k_max)
-    y = np.empty(nb)
+    y = ws[0]
     if method == 0:  # KM: start from the midpoints
-        num, den = np.empty(nb), np.empty(nb)
+        num, den = ws[1], ws[2]
         for j in range(nb):
             mid = 0.5 * (lo[0, j] + hi[0, j])
             num[j] = mid * c[0]
@@ -128,9 +131,9 @@ def left_switch(c, lo, hi, nb, method, right, k):
         for j in range(nb):
             y[j] = num[j] / den[j]
             k[j] = -1
-        _iterate(c, lo, hi, nb, y, k, k_min, k_max, False, num, den, lo, lo)
+        _iterate(c, lo, hi, nb, y, k, k_min, k_max, False, num, den, ws2[0], ws2[1], iws[2], wm)
         return
-    a0, b0 = np.empty(nb), np.empty(nb)
+    a0, b0 = ws[1], ws[2]
     for j in range(nb):
         a0[j] = lo[0, j] * c[0]
         b0[j] = lo[0, j]
@@ -140,7 +143,10 @@ def left_switch(c, lo, hi, nb, method, right, k):
             b0[j] += lo[i, j]
     if method == 1:  # EKM: prefix sums of c (w_hi - w_lo) and (w_hi - w_lo)
         k0 = m - int(np.floor(m / 1.7 + 0.5)) if right else int(np.floor(m / 2.4 + 0.5))
-        p, q = np.zeros((m + 1, nb)), np.zeros((m + 1, nb))
+        p, q = ws2[0], ws2[1]
+        for j in range(nb):
+            p[0, j] = 0.0
+            q[0, j] = 0.0
         for i in range(m):
             for j in range(nb):
                 d = hi[i, j] - lo[i, j]
@@ -149,10 +155,12 @@ def left_switch(c, lo, hi, nb, method, right, k):
         for j in range(nb):
             k[j] = min(max(k0, k_min[j]), k_max[j])
             y[j] = (a0[j] + p[k[j], j]) / (b0[j] + q[k[j], j])
-        _iterate(c, lo, hi, nb, y, k, k_min, k_max, True, a0, b0, p, q)
+        _iterate(c, lo, hi, nb, y, k, k_min, k_max, True, a0, b0, p, q, iws[2], wm)
         return
     if method == 2:  # EIASC: switch items to their upper firing one at a time
-        active = np.arange(nb)
+        active = iws[2]
+        for j in range(nb):
+            active[j] = j
         n_active = nb
         for step in range(1, m + 1):
             kept = 0
@@ -172,12 +180,18 @@ def left_switch(c, lo, hi, nb, method, right, k):
                 break
         return
     # exhaustive: y_k = (P_hi[k] + S_lo[k]) / (Q_hi[k] + T_lo[k]) for every k; suffixes summed from the end
-    s, t = np.zeros((m + 1, nb)), np.zeros((m + 1, nb))
+    s, t = ws2[0], ws2[1]
+    for j in range(nb):
+        s[m, j] = 0.0
+        t[m, j] = 0.0
     for i in range(m - 1, -1, -1):
         for j in range(nb):
             s[i, j] = lo[i, j] * c[i] if i == m - 1 else s[i + 1, j] + lo[i, j] * c[i]
             t[i, j] = lo[i, j] if i == m - 1 else t[i + 1, j] + lo[i, j]
-    ph, qh, best = np.zeros(nb), np.zeros(nb), np.empty(nb)
+    ph, qh, best = ws[6], ws[7], ws[8]
+    for j in range(nb):
+        ph[j] = 0.0
+        qh[j] = 0.0
     for kk in range(m + 1):
         if kk > 0:
             for j in range(nb):
@@ -192,22 +206,24 @@ def left_switch(c, lo, hi, nb, method, right, k):
 
 
 @jit
-def interval_block(c_lo, c_hi, perm, lo, hi, nb, method, y_l, y_r):
+def interval_block(c_lo, c_hi, perm, lo, hi, nb, method, y_l, y_r, scratch):
     """y_l[:nb], y_r[:nb] of a block whose columns all fire; items sorted by `c_lo`, `perm` orders them by
-    `c_hi` (given sorted) for y_r, which is solved as the mirrored left problem."""
+    `c_hi` (given sorted) for y_r, which is solved as the mirrored left problem.
+
+    `scratch` is the tuple `workspace(M, B)` returns, reused across calls.
+    """
+    ws, iws, ws2, wm, cm, lm, hm = scratch
     m = c_lo.shape[0]
-    k = np.empty(nb, np.int64)
-    left_switch(c_lo, lo, hi, nb, method, False, k)
-    switched_mean(c_lo, hi, lo, k, nb, y_l)
-    cm = np.empty(m)
-    lm, hm = np.empty((m, nb)), np.empty((m, nb))
+    k = iws[3]
+    left_switch(c_lo, lo, hi, nb, method, False, k, ws, iws, ws2, wm)
+    switched_mean(c_lo, hi, lo, k, nb, y_l, ws)
     for i in range(m):
         cm[i] = -c_hi[m - 1 - i]
         src = perm[m - 1 - i]
         for j in range(nb):
             lm[i, j] = lo[src, j]
             hm[i, j] = hi[src, j]
-    left_switch(cm, lm, hm, nb, method, True, k)
+    left_switch(cm[:m], lm[:m], hm[:m], nb, method, True, k, ws, iws, ws2, wm)
     for j in range(nb):
         k[j] = m - k[j]
     for i in range(m):  # back to ascending c_hi: y_r = switched_mean(c_hi, lo, hi, k)
@@ -215,4 +231,11 @@ def interval_block(c_lo, c_hi, perm, lo, hi, nb, method, y_l, y_r):
         for j in range(nb):
             lm[i, j] = lo[src, j]
             hm[i, j] = hi[src, j]
-    switched_mean(c_hi, lm, hm, k, nb, y_r)
+    switched_mean(c_hi, lm[:m], hm[:m], k, nb, y_r, ws)
+
+
+@jit
+def workspace(m, b):
+    """Scratch for `interval_block` with up to `m` items and `b` points: allocate once, reuse."""
+    return (np.empty((9, b)), np.empty((4, b), np.int64), np.empty((2, m + 1, b)), np.empty(m),
+            np.empty(m), np.empty((m, b)), np.empty((m, b)))

@@ -14,7 +14,7 @@ import pytest
 import fuzzyrules
 from fuzzyrules import _jit
 from fuzzyrules.compile import compile as compile_
-from fuzzyrules.typereduce.block import CODES, interval_block
+from fuzzyrules.typereduce.block import CODES, interval_block, workspace
 from fuzzyrules.typereduce.reduce import endpoint_items
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -97,7 +97,7 @@ def test_block_reducers_equal_the_numpy_reducers_bit_for_bit(method):
             c_hi = c + np.linspace(0.0, 1.0, c.size)[::-1]  # a different order for y_r
             perm = np.argsort(c_hi, kind="stable")
             y_l, y_r = np.empty(n), np.empty(n)
-            interval_block(c, c_hi[perm], perm, lo, hi, n, CODES[method], y_l, y_r)
+            interval_block(c, c_hi[perm], perm, lo, hi, n, CODES[method], y_l, y_r, workspace(c.size, n))
             left = endpoint_items(c, lo, hi, method, False)
             right = endpoint_items(c_hi[perm], lo[perm], hi[perm], method, True)
             np.testing.assert_array_equal(y_l, left.y)
