@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.table import Table
 
 from fuzzyrules.sim.compare import COMPARED, Report
-from fuzzyrules_cli.files import write_atomic
+from fuzzyrules_cli.files import write_files
 
 LABELS = {"path_total": "total path [mm]", "path_reactive": "reactive path [mm]",
           "path_deliberative": "deliberative path [mm]", "time_to_capture": "capture time [s]",
@@ -114,10 +114,10 @@ def render_report(console: Console, report: Report, out: Path) -> None:
     """Print Table 1 (one seed) or the statistics (many seeds); write runs.csv, summary.csv, compare.png."""
     for table in table1(report) if report.seeds == 1 else [statistics(report)]:
         console.print(table)
-    write_atomic(out / "runs.csv", _runs_csv(report))
-    write_atomic(out / "summary.csv", _summary_csv(report))
-    write_atomic(out / "summary.json", json.dumps(report.groups, indent=1, default=str) + "\n")
     buffer = io.BytesIO()
     _figure(report).savefig(buffer, format="png")
-    write_atomic(out / "compare.png", buffer.getvalue())
+    # all four are rendered first, then renamed into place together with Ctrl-C held: all of them or none
+    write_files({out / "runs.csv": _runs_csv(report), out / "summary.csv": _summary_csv(report),
+                 out / "summary.json": json.dumps(report.groups, indent=1, default=str) + "\n",
+                 out / "compare.png": buffer.getvalue()})
     console.print(f"wrote {out}/runs.csv, summary.csv, summary.json, compare.png")

@@ -5,7 +5,10 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
+import signal
 import sys
+import threading
 from pathlib import Path
 from typing import Annotated
 
@@ -18,7 +21,7 @@ import fuzzyrules
 from fuzzyrules.errors import FuzzyRulesError, error
 from fuzzyrules_cli import fmt as fmt_command
 from fuzzyrules_cli import plot, render, simulate
-from fuzzyrules_cli.files import write_atomic
+from fuzzyrules_cli.files import Interrupted, raise_interrupted, write_atomic
 from fuzzyrules_cli.options import Format, Kind, Reducer
 
 # Recent typer vendors click, older typer depends on it: find click's usage-error base either way.
@@ -30,6 +33,8 @@ EXIT_INVALID_INPUT = 1
 EXIT_USAGE = 2
 EXIT_INTERNAL = 3
 EXIT_INTERRUPTED = 130
+MAX_SHOWN = 200
+"""Diagnostics `fuzzy check` prints per file (in source order); the rest are counted, and all are in JSON."""
 
 app = typer.Typer(
     name="fuzzy", help="Fuzzy controllers written in .rules files: check, evaluate (T1 and IT2), plot, "
@@ -72,8 +77,11 @@ def check(
             report.append({"path": str(path), "ok": loaded.ok and not (strict and warnings),
                            "diagnostics": [d.to_dict() for d in loaded.diagnostics]})
             continue
-        for d in loaded.diagnostics:
+        for d in loaded.diagnostics[:MAX_SHOWN]:
             render.diagnostic(console, d, loaded.sources)
+        if len(loaded.diagnostics) > MAX_SHOWN:
+            console.print(f"{escape(str(path))}: {len(loaded.diagnostics) - MAX_SHOWN} more diagnostic(s) not shown "
+                          "(--format json lists them all)", highlight=False)
         if loaded.ok and not quiet:
             render.summary(console, loaded.document)
         if loaded.diagnostics:
@@ -188,14 +196,19 @@ fmt_command.register(app)
 
 
 def main() -> None:
-    """Console entry point: usage errors exit 2, bad input 1, Ctrl-C 130, and never a traceback."""
+    """Console entry point: usage errors exit 2, bad input 1, Ctrl-C 130, and never a traceback.
+
+    An unexpected exception is one line, `fuzzy: internal error: ...`, and exit 3; with FUZZY_DEBUG=1 it
+    is raised with its traceback instead.
+    """
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, raise_interrupted)
     try:
         code = app(standalone_mode=False)
     except typer.Exit as e:
         code = e.exit_code
-    except KeyboardInterrupt:
-        print("fuzzy: interrupted", file=sys.stderr)
-        sys.exit(EXIT_INTERRUPTED)
+    except (Interrupted, KeyboardInterrupt, Abort):
+        _interrupted()
     except FuzzyRulesError as e:
         for d in e.diagnostics:
             render.diagnostic(Console(stderr=True), d, e.sources)
@@ -203,13 +216,25 @@ def main() -> None:
     except ClickException as e:
         e.show()
         sys.exit(e.exit_code)
-    except Abort:
-        print("fuzzy: interrupted", file=sys.stderr)
-        sys.exit(EXIT_INTERRUPTED)
-    except Exception as e:  # noqa: BLE001  the last line of defence: one line, not a traceback
-        print(f"fuzzy: internal error: {type(e).__name__}: {e} (please report it)", file=sys.stderr)
+    except OSError as e:  # a file the command reads or writes: the user's to fix, not a bug
+        where = f": {e.filename}" if e.filename else ""
+        print(f"fuzzy: error: {e.strerror or e}{where}", file=sys.stderr)
+        sys.exit(EXIT_INVALID_INPUT)
+    except Exception as e:  # the last line of defence: one line, not a traceback
+        if os.environ.get("FUZZY_DEBUG") == "1":
+            raise
+        first = (str(e).strip().splitlines() or [""])[0]
+        print(f"fuzzy: internal error: {type(e).__name__}: {first} (please report it; FUZZY_DEBUG=1 shows the "
+              "traceback)", file=sys.stderr)
         sys.exit(EXIT_INTERNAL)
     sys.exit(code or EXIT_OK)
+
+
+def _interrupted() -> None:
+    """Ctrl-C: one line on stderr, exit 130 (the outputs are whole or absent: see `files.write_files`)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while exiting changes nothing
+    sys.stderr.write("fuzzy: interrupted\n")
+    sys.exit(EXIT_INTERRUPTED)
 
 
 if __name__ == "__main__":

@@ -28,12 +28,31 @@ def diagnostic(console: Console, d: Diagnostic, sources: dict[str, str]) -> None
             line = lines[d.span.line - 1].replace("\t", " ")
             end = d.span.end_column if d.span.end_line == d.span.line else len(line) + 1
             width = max(1, min(end, len(line) + 1) - d.span.column)
+            shown, column = _window(line, d.span.column)
+            width = min(width, max(1, len(shown) + 1 - column))
             gutter = f"{d.span.line:>5} | "
-            console.print(f"[dim]{gutter}[/dim]{escape(line)}", highlight=False, soft_wrap=True)
-            console.print(f"[dim]{' ' * (len(gutter) - 2)}| [/dim]{' ' * (d.span.column - 1)}"
+            console.print(f"[dim]{gutter}[/dim]{escape(shown)}", highlight=False, soft_wrap=True)
+            console.print(f"[dim]{' ' * (len(gutter) - 2)}| [/dim]{' ' * (column - 1)}"
                           f"[{_STYLE[d.severity]}]{'^' * width}[/]", highlight=False, soft_wrap=True)
     if d.hint:
         console.print(f"[dim]      = hint:[/dim] {escape(d.hint)}", highlight=False, soft_wrap=True)
+
+
+SOURCE_WIDTH = 120
+"""Longest source excerpt shown under a diagnostic: a longer line is cut around the column (with '...')."""
+
+
+def _window(line: str, column: int) -> tuple[str, int]:
+    """The part of `line` shown under a diagnostic at `column`, and the column within it (both 1-based)."""
+    if len(line) <= SOURCE_WIDTH:
+        return line, column
+    start = max(0, column - 1 - SOURCE_WIDTH // 3)
+    if start + SOURCE_WIDTH - 3 >= len(line):  # near the end: show the end of the line
+        start = len(line) - (SOURCE_WIDTH - 3)
+    head = "..." if start > 0 else ""
+    room = SOURCE_WIDTH - len(head)
+    tail = "..." if start + room < len(line) else ""
+    return head + line[start:start + room - len(tail)] + tail, column - start + len(head)
 
 
 def summary(console: Console, document: Document) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import re
 from pathlib import Path
 from typing import Annotated
 
@@ -15,12 +16,12 @@ from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from fuzzyrules.errors import FuzzyRulesError
+from fuzzyrules.errors import FuzzyRulesError, error
 from fuzzyrules.sim.compare import compare, conditions
 from fuzzyrules.sim.loop import Options, simulate
 from fuzzyrules.sim.result import MODES
 from fuzzyrules.sim.scenario import load_scenario
-from fuzzyrules_cli.files import write_atomic
+from fuzzyrules_cli.files import temporary_beside, write_atomic, write_files
 from fuzzyrules_cli.options import Kind
 from fuzzyrules_cli.render import diagnostic
 
@@ -29,6 +30,11 @@ def _fail(console: Console, e: FuzzyRulesError) -> None:
     for d in e.diagnostics:
         diagnostic(console, d, e.sources)
     raise typer.Exit(1)
+
+
+def _safe(name: str) -> str:
+    """A scenario name as one harmless folder name (the default output folder is named after it)."""
+    return re.sub(r"[^A-Za-z0-9._+-]+", "_", name).strip("._") or "scenario"
 
 
 def _floats(text: str | None, option: str) -> list[float] | None:
@@ -103,15 +109,24 @@ def register(app: typer.Typer) -> None:
             _fail(console, e)
         from fuzzyrules.plot.trajectory import save_gif, trajectory_figure
 
-        folder = out or Path("out") / f"{s.name}-{kind.value}-s{seed}"
+        folder = out or Path("out") / f"{_safe(s.name)}-{kind.value}-s{seed}"
         metrics = result.metrics[0]
-        # everything is rendered before the first file is written, so an interruption leaves little to tear
-        files = {"trajectory.csv": trajectory_csv(result), "metrics.json": json.dumps(metrics, indent=2) + "\n",
-                 "trajectory.png": _png(trajectory_figure(result, s, 0))}
-        for name, data in files.items():
-            write_atomic(folder / name, data)
-        if gif:
-            save_gif(result, s, 0, folder / "trajectory.gif")
+        # everything is rendered before the first file is written, and the files are renamed into place
+        # together with Ctrl-C held: an interruption leaves all of them or none
+        files = {folder / "trajectory.csv": trajectory_csv(result),
+                 folder / "metrics.json": json.dumps(metrics, indent=2) + "\n",
+                 folder / "trajectory.png": _png(trajectory_figure(result, s, 0))}
+        ready = {}
+        try:
+            if gif:
+                ready[folder / "trajectory.gif"] = temporary_beside(folder / "trajectory.gif", ".gif")
+                save_gif(result, s, 0, ready[folder / "trajectory.gif"])
+            write_files(files, ready)
+        except OSError as e:
+            _fail(console, FuzzyRulesError([error(f"cannot write {folder}: {e.strerror or e}")]))
+        finally:
+            for tmp in ready.values():
+                tmp.unlink(missing_ok=True)  # renamed into place, or left over by a failure
         _summary(console, metrics, f"{s.name}, {kind.value}, seed {seed}")
         console.print(f"wrote {folder}/trajectory.csv, metrics.json, trajectory.png" + (", trajectory.gif" if gif else ""))
 
@@ -156,4 +171,7 @@ def register(app: typer.Typer) -> None:
             _fail(console, e)
         from fuzzyrules_cli.compare_render import render_report
 
-        render_report(console, report, out)
+        try:
+            render_report(console, report, out)
+        except OSError as e:
+            _fail(console, FuzzyRulesError([error(f"cannot write {out}: {e.strerror or e}")]))

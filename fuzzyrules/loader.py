@@ -7,11 +7,14 @@ from pathlib import Path
 
 from fuzzyrules.dsl.parser import parse_text
 from fuzzyrules.dsl.transformer import transform
-from fuzzyrules.errors import Diagnostic, DslSyntaxError, FuzzyRulesError, ModelError, error, sort_diagnostics
+from fuzzyrules.errors import Diagnostic, DslSyntaxError, FuzzyRulesError, ModelError, Span, error, sort_diagnostics
 from fuzzyrules.model.document import Document
 
-MAX_SOURCE_BYTES = 8 * 1024 * 1024
-"""Larger files are refused with a diagnostic rather than parsed (bounded time and memory)."""
+MAX_SOURCE_BYTES = 2 * 1024 * 1024
+"""Larger files (and longer texts, in characters) are refused with a diagnostic rather than parsed: loading
+and checking take about 10 s per MB on one core (the paper's files are 2-8 kB), so this bounds a load to
+about 20 s. Several files joined by `use` are each held to it."""
+_TOO_LARGE_HINT = "split it into several files joined by 'use \"FILE\"'"
 
 
 @dataclass
@@ -37,27 +40,38 @@ class Loaded:
 
 def _read_text(path: Path) -> tuple[str | None, Diagnostic | None]:
     try:
-        if path.stat().st_size > MAX_SOURCE_BYTES:
-            return None, error(f"file is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB: {path}", None, code="io")
+        size = path.stat().st_size
+        if size > MAX_SOURCE_BYTES:
+            return None, error(f"file is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB ({size:,} bytes): {path}",
+                               None, _TOO_LARGE_HINT, code="io")
         return path.read_text(encoding="utf-8"), None
     except FileNotFoundError:
         return None, error(f"no such file: {path}", None, code="io")
     except UnicodeDecodeError as e:
         return None, error(f"file is not UTF-8 text: {path} ({e.reason} at byte {e.start})", None, code="io")
     except OSError as e:
-        return None, error(f"cannot read {path}: {e.strerror}", None, code="io")
+        return None, error(f"cannot read {path}: {e.strerror or e}", None, code="io")
+    except ValueError as e:  # a NUL byte in the path
+        return None, error(f"cannot read {str(path)!r}: {e}", None, code="io")
 
 
 def read_text(text: str, path: str = "<text>", *, check: bool = True, _stack: tuple[str, ...] = ()) -> Loaded:
     """Parse and build `text` (as if read from `path`), resolve its `use` items relative to it, check it."""
     from fuzzyrules.model.check import check as run_checks  # the checks import the compiler's kernels
 
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark, as some editors write it
+    if len(text) > MAX_SOURCE_BYTES:
+        return Loaded(None, [error(f"text is longer than {MAX_SOURCE_BYTES // (1024 * 1024)} Mi characters "
+                                   f"({len(text):,})", Span.point(path, 1, 1), _TOO_LARGE_HINT, "io")], {})
     sources = {path: text}
     try:
         tree = parse_text(text, path)
+        document, diagnostics = transform(tree, text, path)
     except FuzzyRulesError as e:
         return Loaded(None, e.diagnostics, sources)
-    document, diagnostics = transform(tree, text, path)
+    except RecursionError:  # a last line of defence: deep expressions are refused by the transformer
+        return Loaded(None, [error("file nested too deeply to read", Span.point(path, 1, 1),
+                                   "split deeply nested expressions", "nesting")], sources)
     used = []
     for use in document.uses:
         target = (Path(path).parent / use.path) if path != "<text>" else Path(use.path)

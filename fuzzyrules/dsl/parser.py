@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import unicodedata
 from functools import lru_cache
 
 from lark import Lark, Tree
@@ -97,8 +98,23 @@ def parse_text(text: str, path: str = "<text>") -> Tree:
         label = _label(e)
         message = f"syntax error: {label}" if label else f"syntax error: {_expected(e)}"
         hint = _expected(e) if label else None
+        if isinstance(e, UnexpectedCharacters) and not (e.char.isascii() and e.char.isprintable()):
+            message, hint = _odd_character(e.char)
         span = Span.point(path, line, column, max(1, width))
         raise DslSyntaxError([Diagnostic("error", message, span, hint, "syntax")], {path: text}) from None
+
+
+def _odd_character(char: str) -> tuple[str, str]:
+    """The message and hint for a character the language never uses: invisible, control or non-ASCII."""
+    name = unicodedata.name(char, "")
+    code = f"U+{ord(char):04X}" + (f" {name}" if name else "")
+    category = unicodedata.category(char)
+    if category == "Zs":
+        return f"syntax error: unusual space character {code}", "replace it with a plain space"
+    if category in ("Cc", "Cf", "Co", "Cs", "Cn", "Zl", "Zp") or not char.isprintable():
+        return f"syntax error: invisible or control character {code}", "remove it (editors may not show it)"
+    return (f"syntax error: unexpected character {char!r} ({code})",
+            "names are ASCII letters, digits and '_'; comments (# ...) may hold any text")
 
 
 def _position(e: UnexpectedInput, text: str) -> tuple[int, int]:

@@ -29,6 +29,18 @@ MAX_RESOLUTION = 100_000
 """Largest centroid resolution: bounded time and memory (fuzzylite's default is 1000, MATLAB's 101)."""
 MAX_RANGE = 10_000
 """Most names one `a0 .. aN` range may expand to."""
+MAX_MAGNITUDE = 1e300
+"""Largest magnitude of a number in a file: sums and differences of such numbers stay finite in evaluation."""
+MAX_NESTING = 100
+"""Deepest `not` / `and` / `or` nesting of a rule's antecedent (parentheses alone do not count): deeper
+expressions are refused with a located diagnostic instead of exhausting Python's stack in the checks
+and the compiler."""
+_OPERATORS = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
+
+
+def _or_zero(v: float | None) -> float:
+    """`v`, or 0 for a value already reported as invalid (unlike `v or 0.0`, it keeps -0.0)."""
+    return 0.0 if v is None else v
 
 
 @dataclass(frozen=True)
@@ -77,46 +89,100 @@ class _Build:
 
     # ------------------------------------------------------------ numbers
     def value(self, node: Tree | Token) -> float | _Symbol:
-        """Evaluate a constant expression (numbers, pi, e, inf, + - * /, parentheses)."""
+        """Evaluate a constant expression (numbers, pi, e, inf, + - * /, parentheses).
+
+        A bare name is returned as a `_Symbol` (a setting value such as `midpoint`); inside arithmetic it
+        is an unknown constant. The evaluation is iterative, so a sum of 10,000 terms or `- - - ... 1`
+        needs no recursion. NaN means the problem was already reported.
+        """
         if isinstance(node, Token):
             return float(node)
-        kind = node.data
-        if kind == "number":
+        if node.data == "number":  # the common cases first: a number, a negative number
             return float(node.children[0])
-        if kind == "named_constant":
-            token = node.children[0]
-            if str(token) in CONSTANTS:
-                return CONSTANTS[str(token)]
-            return _Symbol(str(token), self.span(token))
-        args = [self.number(c) for c in node.children if not (isinstance(c, Token) and c.type == "PLUS_MINUS")]
-        if any(a is None for a in args):
+        if node.data == "neg" and isinstance(node.children[0], Tree) and node.children[0].data == "number":
+            return -float(node.children[0].children[0])
+        if node.data == "named_constant":
+            return self._constant(node)
+        done: dict[int, float] = {}
+        stack: list[tuple[Tree | Token, bool]] = [(node, False)]
+        while stack:
+            n, expanded = stack.pop()
+            if isinstance(n, Token):
+                done[id(n)] = float(n)
+                continue
+            kind = n.data
+            if kind == "number":
+                done[id(n)] = float(n.children[0])
+                continue
+            if kind == "named_constant":
+                v = self._constant(n)
+                done[id(n)] = math.nan if isinstance(v, _Symbol) and self._unknown(v) else v
+                continue
+            children = [c for c in n.children if not (isinstance(c, Token) and c.type == "PLUS_MINUS")]
+            if not expanded:
+                stack.append((n, True))
+                stack.extend((c, False) for c in reversed(children))
+                continue
+            args = [done.pop(id(c)) for c in children]
+            done[id(n)] = self._apply(kind, args, n)
+        return done[id(node)]
+
+    def _constant(self, node: Tree) -> float | _Symbol:
+        token = node.children[0]
+        if str(token) in CONSTANTS:
+            return CONSTANTS[str(token)]
+        return _Symbol(str(token), self.span(token))
+
+    def _unknown(self, v: _Symbol) -> bool:
+        self.err(f"unknown constant '{v.name}' (known: {', '.join(CONSTANTS)})", v.span,
+                 did_you_mean(v.name, CONSTANTS), code="unknown-constant")
+        return True
+
+    def _apply(self, kind: str, args: list[float], node: Tree) -> float:
+        """One arithmetic step; NaN operands (already reported) give NaN, a new NaN is reported here."""
+        if any(math.isnan(a) for a in args):
             return math.nan
         if kind == "neg":
             return -args[0]
-        if kind == "unary":  # unary plus
-            return args[0]
-        ops = {"add": lambda a, b: a + b, "sub": lambda a, b: a - b, "mul": lambda a, b: a * b}
-        if kind in ops:
-            return ops[kind](*args)
-        if kind == "div":
-            if args[1] == 0:
+        if kind in ("add", "sub", "mul"):
+            a, b = args
+            result = a + b if kind == "add" else a - b if kind == "sub" else a * b
+        elif kind == "div":
+            a, b = args
+            if b == 0:
                 self.err("division by zero in a constant expression", node, code="number")
                 return math.nan
-            return args[0] / args[1]
-        return args[0]  # a parenthesised expression or a `?` rule with one child
+            result = a / b
+        else:
+            return args[0]  # unary plus, a parenthesised expression or a `?` rule with one child
+        if math.isnan(result):
+            self.err(f"constant expression is not a number ({a:g} {_OPERATORS[kind]} {b:g})", node,
+                     "inf - inf, 0 * inf and inf / inf have no value", code="number")
+        return result
 
     def number(self, node: Tree | Token) -> float | None:
-        """A numeric value; a bare name is reported as an unknown constant."""
+        """A numeric value; a bare name is reported as an unknown constant. None: already reported.
+
+        A finite number beyond `MAX_MAGNITUDE` is an error here (inf is left to the caller, which knows
+        what the number is for: a universe bound, a shape parameter, ...).
+        """
         v = self.value(node)
         if isinstance(v, _Symbol):
-            self.err(
-                f"unknown constant '{v.name}' (known: {', '.join(CONSTANTS)})",
-                v.span,
-                did_you_mean(v.name, CONSTANTS),
-                code="unknown-constant",
-            )
+            self._unknown(v)
             return None
-        if not math.isfinite(v) and v not in (math.inf, -math.inf):
+        if math.isnan(v):
+            return None
+        if math.isfinite(v) and abs(v) > MAX_MAGNITUDE:
+            self.err(f"number {v:g} is too large: magnitudes above {MAX_MAGNITUDE:g} overflow in evaluation", node,
+                     "rescale the variable (use other units)", code="number")
+            return None
+        return v
+
+    def finite(self, node: Tree | Token, what: str) -> float | None:
+        """A number that must be finite (a crisp value, a default, a spread); inf is reported."""
+        v = self.number(node)
+        if v is not None and not math.isfinite(v):
+            self.err(f"{what} must be a finite number, got {v:g}", node, code="number")
             return None
         return v
 
@@ -223,7 +289,7 @@ class _Build:
             return NoFireError(span=self.span(tree))
         values = []
         for d in action.children:
-            v = self.number(d.children[1])
+            v = self.finite(d.children[1], f"default of '{d.children[0]}'")
             values.append(DefaultValue(variable=self.ref(d.children[0]), value=v if v is not None else 0.0,
                                        span=self.span(d)))
         return NoFireDefault(values=tuple(values), span=self.span(tree))
@@ -241,7 +307,7 @@ class _Build:
     def name_range(self, tree: Tree) -> list[Ref]:
         """`ir0 .. ir7` -> ir0, ir1, ..., ir7 (same prefix, increasing integer suffix)."""
         first, last = tree.children
-        m1, m2 = re.fullmatch(r"(.*?)(\d+)", str(first)), re.fullmatch(r"(.*?)(\d+)", str(last))
+        m1, m2 = re.fullmatch(r"(.*?)(\d{1,18})", str(first)), re.fullmatch(r"(.*?)(\d{1,18})", str(last))
         if m1 and m2 and m1[1] == m2[1] and int(m2[2]) - int(m1[2]) >= MAX_RANGE:
             self.err(f"name range '{first} .. {last}' has more than {MAX_RANGE} names", tree, code="range")
             return [self.ref(first)]
@@ -276,16 +342,19 @@ class _Build:
         if value.data == "shape":
             shape = self.shape(value)
         elif value.data == "crisp":
-            shape = mt.Constant(value=self.number(value.children[0]) or 0.0, span=self.span(value))
+            shape = mt.Constant(value=_or_zero(self.finite(value.children[0], f"value of term '{name}'")),
+                                span=self.span(value))
         elif value.data == "crisp_pm":
             c, _, d = value.children
-            c, d = self.number(c) or 0.0, self.number(d) or 0.0
+            c = _or_zero(self.finite(c, f"value of term '{name}'"))
+            d = _or_zero(self.finite(d, f"spread of term '{name}'"))
             if d < 0:
                 self.err(f"the spread after '+-' must be >= 0, got {d:g}", value, code="parameter")
             shape = mt.Constant(value=c, span=self.span(value))
             nominal_fou = mt.IntervalFou(lo=c - abs(d), hi=c + abs(d), span=self.span(value))
         else:  # crisp_interval
-            lo, hi = self.numbers(value.children) or [0.0, 0.0]
+            lo, hi = (self.finite(v, f"interval of term '{name}'") for v in value.children)
+            lo, hi = (lo, hi) if lo is not None and hi is not None else (0.0, 0.0)
             if lo > hi:
                 self.err(f"interval consequent must satisfy lo <= hi, got [{lo:g}, {hi:g}]", value, code="parameter")
             shape = mt.Constant(value=(lo + hi) / 2, span=self.span(value))
@@ -333,8 +402,11 @@ class _Build:
             return cls.unchecked(span=self.span(tree), **{n: fields.get(n) or 0.0 for n in names})
         return self.make(cls, tree, **fields)
 
-    def interval(self, tree: Tree) -> tuple[float, float]:
-        values = self.numbers(tree.children) or [0.0, 0.0]
+    def interval(self, tree: Tree) -> tuple[float, float] | None:
+        """`[lo, hi]` of a footprint; None when a number in it was already reported."""
+        values = self.numbers(tree.children)
+        if values is None:
+            return None
         if values[0] > values[1]:
             self.err(f"interval must satisfy lo <= hi, got [{values[0]:g}, {values[1]:g}]", tree, code="parameter")
         return values[0], values[1]
@@ -360,9 +432,11 @@ class _Build:
                 self.err(f"lower lag of term '{term}' must lie in [0, 1), got {lag[0]:g}, {lag[1]:g}", tree,
                          code="fou")
             return mt.LowerScaledFou(scale=scale or 1.0, lag=lag, span=span)
-        lo, hi = self.interval(tree.children[0])
+        bounds = self.interval(tree.children[0])
+        if bounds is None:  # a bad number, already reported: no footprint rather than follow-on errors
+            return None
         cls = {"fou_sigma": mt.SigmaFou, "fou_mean": mt.MeanFou, "fou_width": mt.WidthFou}[kind]
-        return cls(lo=lo, hi=hi, span=span)
+        return cls(lo=bounds[0], hi=bounds[1], span=span)
 
     # ------------------------------------------------------------ rules
     def rule(self, tree: Tree) -> Rule:
@@ -385,17 +459,26 @@ class _Build:
         return Rule(antecedent=self.expr(antecedent), consequents=tuple(consequents), weight=weight,
                     span=self.span(tree))
 
-    def expr(self, tree: Tree):
+    def expr(self, tree: Tree, depth: int = 0):
+        """An antecedent; parentheses (single-operand and / or nodes) are unwrapped without recursion.
+
+        Nesting deeper than `MAX_NESTING` is reported at the node where it exceeds the limit, and that
+        subtree is replaced by its first proposition, so the model stays shallow.
+        """
+        while tree.data in ("or_expr", "and_expr") and len(tree.children) == 1:
+            tree = tree.children[0]
         kind = tree.data
         if kind == "proposition":
             var, *hedges, term = tree.children
             return Proposition(variable=self.ref(var), term=self.ref(term), hedges=tuple(str(h) for h in hedges),
                                span=self.span(tree))
+        if depth >= MAX_NESTING:
+            self.err(f"expression nested too deeply (more than {MAX_NESTING} levels of not / and / or)", tree,
+                     "split the rule into several rules, or remove redundant 'not not'", code="nesting")
+            return self.expr(next(tree.find_data("proposition")))
         if kind == "not_expr":
-            return NotExpr(operand=self.expr(tree.children[0]), span=self.span(tree))
-        operands = tuple(self.expr(c) for c in tree.children)
-        if len(operands) == 1:
-            return operands[0]
+            return NotExpr(operand=self.expr(tree.children[0], depth + 1), span=self.span(tree))
+        operands = tuple(self.expr(c, depth + 1) for c in tree.children)
         cls = AndExpr if kind == "and_expr" else OrExpr
         return cls(operands=operands, span=self.span(tree))
 
@@ -518,6 +601,9 @@ class _Build:
         if tree.data == "constant_source":
             *neg, number = tree.children
             value = float(number)
+            if not math.isfinite(value):
+                self.err(f"a wired constant must be a finite number, got {value:g}", number, code="number")
+                value = 0.0
             return [-value if neg and neg[0] is not None else value]
         first, last = (self.signal(c) for c in tree.children)
         if first.instance is None:  # ir0 .. ir7

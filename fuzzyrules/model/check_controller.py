@@ -48,8 +48,34 @@ def _terms(c: Controller, v: Variable) -> Out:
             continue
         out += _fou(t, v)
         if v.lo <= v.hi:
-            out += _placement(t, v)
+            placed = _placement(t, v)
+            out += placed
+            if v.role == "output" and not any(d.severity == "error" for d in placed):
+                out += _sampled_mass(c, v, t)
     return out
+
+
+def _samples(lo: float, hi: float, resolution: int, sampling: str) -> np.ndarray:
+    """Where an output universe is sampled for centroids (README, "Semantics"): midpoints or inclusive."""
+    if sampling == "inclusive":
+        return np.linspace(lo, hi, resolution)
+    return lo + (np.arange(resolution) + 0.5) * ((hi - lo) / resolution)
+
+
+def _sampled_mass(c: Controller, v: Variable, t) -> Out:
+    """An output term that is 0 at every sample of its universe (a spike, or narrower than the sample
+    spacing) has no centroid: an error rather than a NaN output at evaluation."""
+    s = c.settings
+    if not (math.isfinite(v.lo) and math.isfinite(v.hi)):  # already an error
+        return []
+    with np.errstate(all="ignore"):
+        mu = KERNELS[t.shape.kind](_samples(v.lo, v.hi, s.resolution, s.sampling), **t.shape.params())
+    if np.nansum(mu) > 0:
+        return []
+    return [error(f"output term '{t.name}' of '{v.name}' is 0 at all {s.resolution} samples of its universe "
+                  f"[{v.lo:g}, {v.hi:g}]: its centroid is undefined", t.span,
+                  "widen the term (a spike such as triangle(b, b, b) has no area), or sample more finely with "
+                  "'defuzzify centroid(resolution: N)'", "support")]
 
 
 def _crisp(c: Controller, v: Variable, t) -> Out:

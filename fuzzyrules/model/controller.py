@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import weakref
 from typing import Annotated, Literal, Union
 
 from pydantic import Field
@@ -64,6 +65,10 @@ class NoFireDefault(Node):
 
 NoFire = Annotated[Union[NoFireError, NoFireDefault], Field(discriminator="kind")]
 
+_EXPANDED: dict[int, tuple[tuple, tuple]] = {}
+"""id(controller) -> (the body it was expanded from, its rules); an entry goes with its controller. The
+body check makes a stale id harmless: the entry holds its body, so no live controller can have it."""
+
 
 class Controller(Node):
     """A fuzzy controller definition (instantiable several times in a system)."""
@@ -77,11 +82,22 @@ class Controller(Node):
     body: tuple[RuleSource, ...] = ()
 
     def rules(self) -> tuple[Rule, ...]:
-        """All rules, from rule blocks and tables, in source order."""
+        """All rules, from rule blocks and tables, in source order.
+
+        Tables are expanded once per controller (the checks and the compiler ask several times, and a
+        100 x 100 table is 10,000 rules). The expansion is kept outside the model, so that it takes no part
+        in equality or dumps; a copy with another body expands its own.
+        """
+        hit = _EXPANDED.get(id(self))
+        if hit is not None and hit[0] is self.body:
+            return hit[1]
         out: list[Rule] = []
         for source in self.body:
             out.extend(source.rules if source.kind == "rules" else source.rules())
-        return tuple(out)
+        if hit is None:
+            weakref.finalize(self, _EXPANDED.pop, id(self), None)
+        _EXPANDED[id(self)] = (self.body, tuple(out))
+        return _EXPANDED[id(self)][1]
 
     def variable(self, name: str) -> Variable | None:
         """The input or output variable called `name`, or None."""

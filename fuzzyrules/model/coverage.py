@@ -230,7 +230,7 @@ def _footprint_ok(term) -> bool:
 
 def evaluable(shape) -> bool:
     """True for a membership function whose parameters the kernels accept (not a crisp value)."""
-    if shape.kind == "constant":
+    if shape.kind == "constant" or shape._unchecked:  # unchecked: its problems are already reported
         return False
     try:
         KERNELS[shape.kind](np.zeros(1), **shape.params())
@@ -436,20 +436,30 @@ def analyze(controller: Controller, max_cells: int = MAX_CELLS) -> Coverage:
         result.checked = False
         return result
     result.notes += _approximation_notes(controller, rules)
-    fired = [grid.expr(r.antecedent, "nominal")[0] for r in rules]
-    nothing = ~np.broadcast_to(_any(fired), grid.shape)
-    _collect(result, grid, nothing, "no-fire", None)
+    # The firings are OR-ed as they come (memory of one grid per output, not one per rule: a 100 x 100
+    # table is 10,000 rules on a 200 x 200 grid).
     outputs = controller.output_names
-    if len(outputs) > 1:
-        for out in outputs:
-            assigns = [any(c.variable.name == out for c in r.consequents) for r in rules]
-            mine = [f for f, yes in zip(fired, assigns, strict=True) if yes]
-            if mine:  # an output no rule assigns is an error of its own
-                _collect(result, grid, ~nothing & ~np.broadcast_to(_any(mine), grid.shape), "output", out)
+    fired_any = None
+    fired_by: dict[str, np.ndarray] = {}
+    for r in rules:
+        fired = grid.expr(r.antecedent, "nominal")[0]
+        fired_any = fired if fired_any is None else fired_any | fired
+        if len(outputs) > 1:
+            for out in dict.fromkeys(c.variable.name for c in r.consequents):
+                if out in outputs:
+                    fired_by[out] = fired if out not in fired_by else fired_by[out] | fired
+    nothing = ~np.broadcast_to(fired_any, grid.shape)
+    _collect(result, grid, nothing, "no-fire", None)
+    for out in outputs if len(outputs) > 1 else ():
+        if out in fired_by:  # an output no rule assigns is an error of its own
+            _collect(result, grid, ~nothing & ~np.broadcast_to(fired_by[out], grid.shape), "output", out)
     used_terms = [t for v in controller.inputs for t in v.terms if t.name in used.get(v.name, ())]
     if any(_footprint(t) is not None for t in used_terms):
-        upper = _any([grid.expr(r.antecedent, "upper")[0] for r in rules])
-        lower = _any([grid.expr(r.antecedent, "lower")[0] for r in rules])
+        upper = lower = None
+        for r in rules:
+            u, lo = grid.expr(r.antecedent, "upper")[0], grid.expr(r.antecedent, "lower")[0]
+            upper = u if upper is None else upper | u
+            lower = lo if lower is None else lower | lo
         _collect(result, grid, np.broadcast_to(upper & ~lower, grid.shape), "upper-only", None)
     return result
 

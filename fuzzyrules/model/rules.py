@@ -107,16 +107,16 @@ class RuleTable(Node):
 
     def rules(self) -> tuple[Rule, ...]:
         """The table as rules: `if row is R and column is C [and condition] then out_k is cell_k`, by rows."""
+        # The propositions of a row's label and of each column are built once and shared by the cells.
         rules = []
+        columns = [Proposition(variable=self.column_variable, term=c, span=c.span) for c in self.columns]
         for row in self.rows:
+            label = Proposition(variable=self.row_variable, term=row.label, span=row.label.span)
             for j, cell in enumerate(row.cells):
                 if not cell or j >= len(self.columns):
                     continue
                 span = row.cell_spans[j] if j < len(row.cell_spans) else row.span
-                operands = (
-                    Proposition(variable=self.row_variable, term=row.label, span=row.label.span),
-                    Proposition(variable=self.column_variable, term=self.columns[j], span=self.columns[j].span),
-                )
+                operands = (label, columns[j])
                 if self.condition is not None:
                     operands += (self.condition,)
                 antecedent = AndExpr(operands=operands, span=span)

@@ -12,16 +12,30 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error
 from fuzzyrules.robot.world import World as RobotWorld
 from fuzzyrules.robot.world import Worlds, clearance
 
+MAX_MAGNITUDE = 1e20
+"""Largest magnitude of any number of a scenario: far beyond any real one, and far below where the squares
+and products of the geometry (clearances, ray casts) overflow to inf (about 1e154)."""
+
 Point = tuple[float, float]
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, le=MAX_MAGNITUDE, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, le=MAX_MAGNITUDE, allow_inf_nan=False)]
+Finite = Annotated[float, Field(ge=-MAX_MAGNITUDE, le=MAX_MAGNITUDE, allow_inf_nan=False)]
+
+MAX_OBSTACLES = 1_000
+"""Most obstacles (circles + rectangles + polygons) of one scenario: every sensor ray is cast against all
+of them at every step, so 1,000 already take about 1 s per simulated second on a laptop core."""
+MAX_POLYGON_VERTICES = 1_000
+"""Most vertices of one polygon (each edge is a segment the rays are cast against)."""
+MAX_STEPS = 1_000_000
+"""Most integration steps of one run (t_max / dt): 10,000 s at the default dt of 10 ms."""
+MAX_NESTING = 100
+"""Deepest nesting of TOML arrays and inline tables (a scenario needs 3; tomllib recurses)."""
 
 
 class ScenarioError(FuzzyRulesError):
@@ -132,13 +146,42 @@ class Waypoints(_Path):
 Target = Annotated[Union[Circle, Sinusoid, Line, Waypoints], Field(discriminator="kind")]
 
 
+def _rectangle(v: tuple[float, ...]) -> tuple[float, ...]:
+    if len(v) not in (4, 5):
+        raise ValueError(f"expected [x, y, width, height] or [x, y, width, height, angle], got {len(v)} numbers")
+    if not (v[2] > 0 and v[3] > 0):
+        raise ValueError(f"expected width > 0 and height > 0, got {v[2]:g} x {v[3]:g}")
+    return v
+
+
+def _polygon(v: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    if len(v) > MAX_POLYGON_VERTICES:
+        raise ValueError(f"a polygon has at most {MAX_POLYGON_VERTICES} vertices, got {len(v)}")
+    area = 0.5 * math.fsum(x1 * y2 - x2 * y1 for (x1, y1), (x2, y2) in zip(v, v[1:] + v[:1]))
+    if not area != 0:
+        raise ValueError(f"expected a polygon with non-zero area, got area {area:g} (are its vertices on a line?)")
+    return v
+
+
+Rectangle = Annotated[tuple[Finite, ...], AfterValidator(_rectangle)]
+Polygon = Annotated[list[tuple[Finite, Finite]], Field(min_length=3), AfterValidator(_polygon)]
+
+
 class World(_Section):
     """Obstacles: discs [x, y, r], boxes [x, y, width, height] or [x, y, width, height, angle], polygons."""
 
     arena: tuple[Finite, Finite, Positive, Positive] | None = (-100.0, -100.0, 600.0, 600.0)  # x0, y0, w, h
     circles: list[tuple[Finite, Finite, Positive]] = []
-    rectangles: list[tuple[Finite, Finite, Positive, Positive] | tuple[Finite, Finite, Positive, Positive, Finite]] = []
-    polygons: list[Annotated[list[tuple[Finite, Finite]], Field(min_length=3)]] = []
+    rectangles: list[Rectangle] = []
+    polygons: list[Polygon] = []
+
+    @model_validator(mode="after")
+    def _not_too_many(self):
+        n = len(self.circles) + len(self.rectangles) + len(self.polygons)
+        if n > MAX_OBSTACLES:
+            raise ValueError(f"a scenario has at most {MAX_OBSTACLES} obstacles (circles + rectangles + polygons), "
+                             f"got {n}")
+        return self
 
 
 class Control(_Section):
@@ -157,8 +200,11 @@ class Control(_Section):
     @model_validator(mode="after")
     def _consistent(self):
         steps = self.period / self.dt
-        if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
+        if not math.isfinite(steps) or abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
             raise ValueError(f"period must be a whole number of dt steps, got period={self.period:g} dt={self.dt:g}")
+        if not self.t_max / self.dt <= MAX_STEPS:
+            raise ValueError(f"t_max / dt must be at most {MAX_STEPS:,} steps, got t_max={self.t_max:g} s "
+                             f"dt={self.dt:g} s")
         if self.d_off < self.d_on:
             raise ValueError(f"d_off must be >= d_on (hysteresis), got d_on={self.d_on:g} d_off={self.d_off:g}")
         if self.release <= self.d_track:
@@ -226,15 +272,19 @@ class Scenario(_Section):
 # ---------------------------------------------------------------- loading
 
 
+_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*")
+_KINDS = ("circle", "sinusoid", "line", "waypoints")  # pydantic's tags of the [target] union, not keys
+
+
 def _locate(text: str, path: str, loc: tuple) -> Span | None:
     """Best-effort position of a key path such as ('target', 'radius') in TOML text."""
-    keys = [k for k in loc if isinstance(k, str)]
+    keys = [k for k in loc if isinstance(k, str) and _KEY.fullmatch(k)]  # not pydantic's union-member tags
     if not keys:
         return None
     lines = text.split("\n")
     section, start = keys[:-1], 0
     if section:
-        header = re.compile(r"^\s*\[\s*" + r"\s*\.\s*".join(map(re.escape, section)) + r"\s*\]")
+        header = re.compile(r"^\s*\[\[?\s*" + r"\s*\.\s*".join(map(re.escape, section)) + r"\s*\]")
         start = next((i for i, line in enumerate(lines) if header.match(line)), -1)
         if start < 0:
             return None
@@ -248,13 +298,52 @@ def _locate(text: str, path: str, loc: tuple) -> Span | None:
             return Span(path, i + 1, column, i + 1, column + len(keys[-1]))
     if section and start >= 0:
         return Span(path, start + 1, 1, start + 1, len(lines[start]) + 1)
+    table = re.compile(r"^\s*\[\[?\s*" + r"\s*\.\s*".join(map(re.escape, keys)) + r"\s*\]")  # [target]
+    for i, line in enumerate(lines):
+        if table.match(line):
+            return Span(path, i + 1, 1, i + 1, len(line) + 1)
     return None
+
+
+def _where(text: str, path: str, loc: tuple) -> Span:
+    """The position of a key path, else of its closest enclosing key or table, else the file's first line."""
+    keys = tuple(k for k in loc if isinstance(k, str) and _KEY.fullmatch(k))
+    for n in range(len(keys), 0, -1):
+        span = _locate(text, path, keys[:n])
+        if span is not None:
+            return span
+    return Span.point(path, 1, 1)
+
+
+def _too_deep(text: str) -> tuple[int, int]:
+    """(line, column) where arrays / inline tables first nest deeper than `MAX_NESTING` (strings skipped)."""
+    depth, line, column, quote, comment = 0, 1, 0, "", False
+    for ch in text:
+        column += 1
+        if ch == "\n":
+            line, column, comment = line + 1, 0, False
+            quote = "" if quote in ('"', "'") else quote
+        elif comment:
+            continue
+        elif quote:
+            quote = "" if ch == quote else quote
+        elif ch in "\"'":
+            quote = ch
+        elif ch == "#":
+            comment = True
+        elif ch in "[{":
+            depth += 1
+            if depth > MAX_NESTING:
+                return line, column
+        elif ch in "]}":
+            depth = max(0, depth - 1)
+    return 1, 1
 
 
 def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]:
     out = []
     for problem in exc.errors():
-        loc = tuple(k for k in problem["loc"] if not (isinstance(k, str) and k in ("circle", "sinusoid", "line", "waypoints")))
+        loc = tuple(k for k in problem["loc"] if not isinstance(k, str) or (_KEY.fullmatch(k) and k not in _KINDS))
         key = ".".join(str(k) for k in loc) or "(top level)"
         message = str(problem["msg"]).removeprefix("Value error, ")
         if problem["type"] == "extra_forbidden":
@@ -262,7 +351,7 @@ def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]
         got = problem.get("input")
         shown = "" if problem["type"] in ("missing", "extra_forbidden") or isinstance(got, dict) else f", got {got!r}"
         hint = "see README, 'Scenario files', for every key" if problem["type"] == "extra_forbidden" else None
-        out.append(error(f"{key}: {message}{shown}", _locate(text, path, loc), hint, "scenario"))
+        out.append(error(f"{key}: {message}{shown}", _where(text, path, loc), hint, "scenario"))
     return out
 
 
@@ -270,6 +359,15 @@ def loads_scenario(text: str, path: str = "<scenario>") -> Scenario:
     """Parse and validate scenario TOML; raises `ScenarioError` with every problem located."""
     try:
         data = tomllib.loads(text)
+    except RecursionError:
+        raise ScenarioError([error(f"not valid TOML: arrays or inline tables nested more than {MAX_NESTING} deep",
+                                   Span.point(path, *_too_deep(text)), code="toml")], {path: text}) from None
+    except ValueError as e:  # not a TOMLDecodeError: an integer of more than 4300 digits (int's own limit)
+        m = re.search(r"\d{4300,}", text)
+        line = text.count("\n", 0, m.start()) + 1 if m else 1
+        column = m.start() - text.rfind("\n", 0, m.start()) if m else 1
+        raise ScenarioError([error(f"not valid TOML: {e}".split(";")[0], Span.point(path, line, column),
+                                   code="toml")], {path: text}) from None
     except tomllib.TOMLDecodeError as e:
         m = re.search(r"at line (\d+), column (\d+)", str(e))
         lines = text.rstrip().split("\n")
@@ -281,18 +379,33 @@ def loads_scenario(text: str, path: str = "<scenario>") -> Scenario:
         scenario = Scenario.model_validate({**data, "source": path})
     except ValidationError as e:
         raise ScenarioError(_diagnostics(e, text, path), {path: text}) from None
-    problems = [error(f"rules.{which}: no such file: {scenario.rules_path(which)}", _locate(text, path, ("rules", which)),
+    problems = [error(f"rules.{which}: {problem}", _where(text, path, ("rules", which)),
                       "paths are relative to the scenario file", "scenario")
-                for which in ("attraction", "avoidance") if not scenario.rules_path(which).is_file()]
+                for which in ("attraction", "avoidance") if (problem := _rules_problem(scenario, which))]
     problems += _start_problems(scenario, text, path)
     if problems:
         raise ScenarioError(problems, {path: text})
     return scenario
 
 
+def _rules_problem(s: Scenario, which: Literal["attraction", "avoidance"]) -> str | None:
+    """Why a scenario's `.rules` file cannot be used (missing, or not a usable path), or None."""
+    try:
+        found = s.rules_path(which)
+        if found.is_file():
+            return None
+    except (OSError, ValueError, RuntimeError) as e:  # a NUL byte, a name too long, a symlink loop
+        return f"not a usable path: {getattr(s.rules, which)!r} ({e})"
+    return f"no such file: {found}"
+
+
 def _start_problems(s: Scenario, text: str, path: str) -> list[Diagnostic]:
     """The robot must start clear of every obstacle and inside the arena."""
-    gap = float(clearance(Worlds.of(s.build_world(), 1), [s.robot.start])[0])
+    try:
+        world = s.build_world()
+    except ValueError as e:  # the model checks what World.build checks; this is the last line of defence
+        return [error(f"world: {e}", _where(text, path, ("world",)), code="scenario")]
+    gap = float(clearance(Worlds.of(world, 1), [s.robot.start])[0])
     if gap < s.robot.radius:
         where = (_locate(text, path, ("robot", "start")) or _locate(text, path, ("world", "circles"))
                  or _locate(text, path, ("world", "x")) or Span.point(path, 1, 1))

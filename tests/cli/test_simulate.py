@@ -92,3 +92,11 @@ def test_scenario_command_round_trips(tmp_path):
     assert run("scenario", "7", "--out", str(out)).exit_code == 0
     result = run("simulate", str(out), "--out", str(tmp_path / "sim"))
     assert result.exit_code == 0, result.output
+
+
+@pytest.mark.parametrize("name, folder", [("fig13", "fig13"), ("../../etc/x y", "etc_x_y"), ("a\x00b", "a_b"),
+                                          ("..", "scenario"), ("naïve", "na_ve")])
+def test_the_default_output_folder_is_a_harmless_name(name, folder):
+    from fuzzyrules_cli.simulate import _safe
+
+    assert _safe(name) == folder
