@@ -109,9 +109,12 @@ class Antecedents:
                     w_hi[self.conjunction_rules] = self._conjunctions(upper)
         for r, expr in self.general_rules:
             lo, hi = self._walk(expr, lower, upper if upper is not None else lower)
-            w_lo[r] = lo
             if upper is not None:
+                # probor / hamacher of bounds within an ulp of 1 can round the lower above the upper
+                w_lo[r] = np.minimum(lo, hi)
                 w_hi[r] = hi
+            else:
+                w_lo[r] = lo
         if np.any(self.weights != 1.0):
             w_lo *= self.weights[:, None]
             if upper is not None:

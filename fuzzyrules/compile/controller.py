@@ -374,8 +374,8 @@ class ControllerEvaluator:
             mass = in_order(sets[-1])
             ok = mass > 0
             fired[rows] = ok
-            if self.interval:
-                iv = centroid_interval(plan.x, sets[0], sets[1], self.reducer)
+            if self.interval:  # an aggregation that rounds the lower set above the upper one: keep the order
+                iv = centroid_interval(plan.x, np.minimum(sets[0], sets[1]), sets[1], self.reducer)
                 y_l[rows], y_r[rows] = np.where(ok, iv.y_l, np.nan), np.where(ok, iv.y_r, np.nan)
             else:
                 with np.errstate(invalid="ignore", divide="ignore"):
@@ -430,7 +430,7 @@ class ControllerEvaluator:
         values, shape, y_ls, y_rs = self._run(point)
         if int(np.prod(shape)) != 1:
             raise EvaluationError([error("explain takes one input point (scalars), got a batch")])
-        rows = self._memberships(np.stack([values[k] for k in self.inputs]))
+        rows = self._memberships(np.stack([values[k] for k in self.inputs]) if self.inputs else np.zeros((0, 1)))
         w_lo, w_hi = self._fire(rows)
         grouped: dict[str, dict[str, tuple[float, float]]] = {}
         for (var, term), (lo, hi) in self._term_rows.items():

@@ -319,20 +319,9 @@ ROUNDING = """controller c {
     rules { if x0 is t0 or x1 is t0 or x2 is t0 then y is o }
 }
 """
-S_NORM_ROUNDING = ("compiler bug (fuzzyrules/compile): with 'or probor' / 'or hamacher' the IT2 firing interval of "
-                   "a disjunction comes out with w_lo > w_hi by rounding (the s-norm of the lower memberships "
-                   "exceeds that of the upper ones where both are within an ulp of 1); under 'defuzzify centroid' "
-                   "the aggregated lower set then lies above the upper one, and fuzzyrules/typereduce/reduce.py "
-                   "raises ValueError('expected finite firing intervals with 0 <= w_lo <= w_hi') out of evaluate "
-                   "(on a 21 x 21 x 21 grid: probor at 123, hamacher at 216 of 9261 points, e.g. x0=0, x1=0, "
-                   "x2=0.2); "
-                   "'defuzzify cos' is not affected")
-
-
 @pytest.mark.parametrize("s_norm", [
     "max", "einstein", "bounded", "sum",
-    pytest.param("probor", marks=pytest.mark.xfail(strict=True, raises=ValueError, reason=S_NORM_ROUNDING)),
-    pytest.param("hamacher", marks=pytest.mark.xfail(strict=True, raises=ValueError, reason=S_NORM_ROUNDING)),
+    "probor", "hamacher",  # these used to round w_lo above w_hi near full firing (now kept in order)
 ])
 def test_it2_mamdani_disjunctions_near_full_firing_evaluate(s_norm):
     ev = compiled(ROUNDING.replace("SNORM", s_norm), "it2")
@@ -343,12 +332,6 @@ def test_it2_mamdani_disjunctions_near_full_firing_evaluate(s_norm):
 
 # ---------------------------------------------------------------- an empty controller
 
-EMPTY_EXPLAIN = ("compiler bug (fuzzyrules/compile/controller.py, explain): a controller with no inputs and no "
-                 "outputs (`controller r {}`, which the checks accept) evaluates to {} but explain({}) raises "
-                 "numpy's ValueError('need at least one array to stack') instead of returning an empty "
-                 "Explanation (found by atheris)")
-
-
 @pytest.mark.parametrize("kind", KINDS)
 def test_an_empty_controller_evaluates_to_nothing(kind):
     ev = compiled("controller r {}", kind, name="r")
@@ -356,6 +339,5 @@ def test_an_empty_controller_evaluates_to_nothing(kind):
 
 
 @pytest.mark.parametrize("kind", KINDS)
-@pytest.mark.xfail(strict=True, raises=ValueError, reason=EMPTY_EXPLAIN)
 def test_an_empty_controller_explains_nothing(kind):
     assert not compiled("controller r {}", kind, name="r").explain({}).rules

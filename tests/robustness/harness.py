@@ -81,12 +81,11 @@ def bounded(budget: float = BUDGET):
         raise Slow(f"input took {elapsed:.2f} s (budget {budget:g} s)")
 
 
-KNOWN_BUGS = [
+KNOWN_BUGS: list[tuple[type, str, str]] = [
     # (exception type, message prefix, where it is tracked): tolerated by the evaluation property so that a
     # long run keeps looking for new problems; each has a strict xfail test that fails once it is fixed.
-    (ValueError, "expected finite firing intervals with 0 <= w_lo <= w_hi",
-     "tests/compile/test_edge_cases.py::test_it2_mamdani_disjunctions_near_full_firing_evaluate"),
-    (ValueError, "need at least one array to stack", "tests/compile/test_edge_cases.py::test_an_empty_controller_explains_nothing"),
+    # Empty: the two found so far (IT2 disjunctions rounding w_lo above w_hi, explain of an empty
+    # controller) are fixed and tested in tests/compile/test_edge_cases.py.
 ]
 known_bugs_seen: dict[str, int] = {}
 
