@@ -71,7 +71,8 @@ def _group_block(w, a, m, rule_start, rule_index, nb, f):
 
 @jit
 def _reduce_block(w_lo, w_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
-                  start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, scratch, y_l, y_r, fired):
+                  start, nb, buffers, y_l, y_r, fired):
+    f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, scratch = buffers
     for o in range(item_start.shape[0] - 1):
         a, b = item_start[o], item_start[o + 1]
         m = b - a
@@ -123,14 +124,14 @@ def _reduce_block(w_lo, w_hi, interval_type, method, item_start, rule_start, rul
                 y_r[o, start + index[q]] = out_r[q]
 
 
-def _widest(item_start):
-    widest = 1
+@jit
+def _buffers(item_start, size):
+    """Scratch of `_reduce_block` for blocks of `size` points: item firing, totals, compacted columns."""
+    m = 1
     for o in range(item_start.shape[0] - 1):
-        widest = max(widest, item_start[o + 1] - item_start[o])
-    return widest
-
-
-_widest_jit = jit(_widest)
+        m = max(m, item_start[o + 1] - item_start[o])
+    return (np.empty((m, size)), np.empty((m, size)), np.empty(size), np.empty((m, size)), np.empty((m, size)),
+            np.empty(size, np.int64), np.empty(size), np.empty(size), workspace(m, size))
 
 
 @jit
@@ -141,37 +142,27 @@ def cos_from_literals(rows, conj_lo, conj_hi, t_norm, weights, weighted, interva
     Rule r's lower firing folds rows ``conj_lo[r]`` with the t-norm (0 min, 1 product), its upper rows
     ``conj_hi[r]``; the padding row is all ones.
     """
-    n_rules = conj_lo.shape[0]
-    m = _widest_jit(item_start)
-    n = rows.shape[1]
+    n_rules, n = conj_lo.shape[0], rows.shape[1]
     size = max(1, min(BLOCK, n))  # one point needs no block-sized scratch
     w_lo, w_hi = np.empty((n_rules, size)), np.empty((n_rules, size))
-    f_lo, f_hi, total = np.empty((m, size)), np.empty((m, size)), np.empty(size)
-    col_lo, col_hi = np.empty((m, size)), np.empty((m, size))
-    index, out_l, out_r = np.empty(size, np.int64), np.empty(size), np.empty(size)
-    scratch = workspace(m, size)
+    buffers = _buffers(item_start, size)
     for start in range(0, n, BLOCK):
         nb = min(BLOCK, n - start)
         _fire_block(rows, conj_lo, t_norm, weights, weighted, start, nb, w_lo)
         if interval_type:
             _fire_block(rows, conj_hi, t_norm, weights, weighted, start, nb, w_hi)
         _reduce_block(w_lo, w_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
-                      start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, scratch, y_l, y_r, fired)
+                      start, nb, buffers, y_l, y_r, fired)
 
 
 @jit
 def cos_from_firing(w_lo, w_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
                     y_l, y_r, fired):
     """Reduce each output from rule firing (R, N) computed elsewhere (rules with `or`, other t-norms)."""
-    n_rules = w_lo.shape[0]
-    m = _widest_jit(item_start)
-    n = w_lo.shape[1]
+    n_rules, n = w_lo.shape
     size = max(1, min(BLOCK, n))
     b_lo, b_hi = np.empty((n_rules, size)), np.empty((n_rules, size))
-    f_lo, f_hi, total = np.empty((m, size)), np.empty((m, size)), np.empty(size)
-    col_lo, col_hi = np.empty((m, size)), np.empty((m, size))
-    index, out_l, out_r = np.empty(size, np.int64), np.empty(size), np.empty(size)
-    scratch = workspace(m, size)
+    buffers = _buffers(item_start, size)
     for start in range(0, n, BLOCK):
         nb = min(BLOCK, n - start)
         for r in range(n_rules):
@@ -179,7 +170,7 @@ def cos_from_firing(w_lo, w_hi, interval_type, method, item_start, rule_start, r
                 b_lo[r, j] = w_lo[r, start + j]
                 b_hi[r, j] = w_hi[r, start + j]
         _reduce_block(b_lo, b_hi, interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm,
-                      start, nb, f_lo, f_hi, total, col_lo, col_hi, index, out_l, out_r, scratch, y_l, y_r, fired)
+                      start, nb, buffers, y_l, y_r, fired)
 
 
 IMPLICATION_CODES = {"min": 0, "product": 1}

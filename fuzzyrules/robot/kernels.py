@@ -33,6 +33,13 @@ def _inside_solid(segments, segment_mask, solid, arena, w, x, y, left_of):
 
 
 @jit
+def _edge(segments, w, k):
+    """Start point a and direction e = b - a of segment k of world w."""
+    ax, ay = segments[w, k, 0], segments[w, k, 1]
+    return ax, ay, segments[w, k, 2] - ax, segments[w, k, 3] - ay
+
+
+@jit
 def cast(circles, circle_mask, segments, segment_mask, solid, arena, index, origins, directions, max_range, out):
     """out[i, j] = first-hit distance of ray j of robot i (origins, directions (N, R, 2)), as ``world._cast``."""
     left_of = np.empty(segments.shape[1])
@@ -60,8 +67,7 @@ def cast(circles, circle_mask, segments, segment_mask, solid, arena, index, orig
                 if not segment_mask[w, k]:
                     left_of[k] = 0.0
                     continue
-                ax, ay = segments[w, k, 0], segments[w, k, 1]
-                ex, ey = segments[w, k, 2] - ax, segments[w, k, 3] - ay
+                ax, ay, ex, ey = _edge(segments, w, k)
                 aox, aoy = ax - ox, ay - oy
                 den = dx * ey - dy * ex
                 tn = aox * ey - aoy * ex
@@ -94,8 +100,7 @@ def signed_distance(circles, circle_mask, segments, segment_mask, solid, arena, 
                 if not segment_mask[w, k]:
                     left_of[k] = 0.0
                     continue
-                ax, ay = segments[w, k, 0], segments[w, k, 1]
-                ex, ey = segments[w, k, 2] - ax, segments[w, k, 3] - ay
+                ax, ay, ex, ey = _edge(segments, w, k)
                 apx, apy = px - ax, py - ay
                 ee = ex * ex + ey * ey
                 s = (apx * ex + apy * ey) / (ee if ee > 0 else 1.0)
