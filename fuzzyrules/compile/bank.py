@@ -1,16 +1,19 @@
-"""All the membership curves a controller's literals need, evaluated for a batch in a few numpy calls.
+"""All the membership curves a controller's literals need, evaluated for a batch at once.
 
 A controller with T terms would cost T kernel calls per evaluation, each with numpy's fixed overhead. The
-bank stacks the curves of one kind into parameter columns and evaluates them at once, as a (curves, N)
-array: triangles and trapezoids with sloped sides and gaussians with sigma > 0, the shapes of almost every
-controller. Any other curve (shoulders, spikes, bells, footprints that are not a plain shape) is evaluated by
-its own kernel. Each row is computed with the kernel's own formula, so the values are the kernel's:
+bank stacks the curves of one kind into parameter columns and evaluates them together, as a (curves, N)
+array: triangles and trapezoids (shoulders included) and gaussians with sigma > 0, the shapes of almost
+every controller. Any other curve (spikes, bells, sigmoids, footprints that are not a plain shape) is
+evaluated by its own kernel. Each row is computed with the kernel's own formula, so the values are the
+kernel's:
 
     triangle:  min(clip((x - a) / (b - a), 0, 1), clip((c - x) / (c - b), 0, 1)) * height
     trapezoid: min(clip((x - a) / (b - a), 0, 1), clip((d - x) / (d - c), 0, 1)) * height
     gaussian:  exp(-0.5 z^2) * height,  z = (x - mean) / sigma
 
 with a vertical side (a shoulder: ``a == b``, ``c == d``) read as the closed step ``x >= a`` (``x <= d``).
+With the JIT, one compiled pass (`_fill`) computes everything but the exponentials, which stay numpy's
+(libm's differ in the last bit), so both paths give the same bits.
 
 Inputs are finite here (the evaluator refuses NaN and clamps or refuses values outside the universe).
 """

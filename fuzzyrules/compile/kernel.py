@@ -1,8 +1,8 @@
 """Centre-of-sets evaluation compiled by the JIT: firing, grouping, type reduction, block by block.
 
 The numpy evaluator (``controller.py``) computes the same thing array by array; these loops do the same
-IEEE operations in the same order for each point, so both give the same bits. Memberships are computed
-before, in numpy, by ``MembershipBank`` (the exponentials of numpy and of libm differ in the last bit).
+IEEE operations in the same order for each point, so both give the same bits. Memberships come from
+``MembershipBank`` before (its exponentials are numpy's: numpy's and libm's differ in the last bit).
 
 Points are taken in blocks of `BLOCK`: firing, grouping and the T1 mean run with the points innermost
 (independent, vectorisable); the IT2 type reducers run the block in lockstep (``typereduce/block.py``).
