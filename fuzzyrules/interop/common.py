@@ -1,4 +1,4 @@
-"""What the readers and writers of foreign formats share: names, numbers, nodes and export refusals.
+"""What the readers and writers of foreign formats share: names, name tables, numbers and nodes.
 
 Foreign names may hold spaces or dashes, or be words the `.rules` grammar reserves: a reader renames them
 to identifiers (with a warning at the original), so that the emitted `.rules` text reads back as the same
@@ -12,9 +12,7 @@ import re
 
 from pydantic import ValidationError
 
-from fuzzyrules.errors import Diagnostic, ModelError, Span, error, warning
-from fuzzyrules.model.controller import Controller
-from fuzzyrules.model.document import Document
+from fuzzyrules.errors import Diagnostic, Span, error, warning
 
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 RESERVED = frozenset({
@@ -133,36 +131,7 @@ def number(v: float) -> str:
     return repr(float(v))
 
 
-def controller_of(source: Document | Controller, name: str | None, fmt: str) -> Controller:
-    """The controller to export: `source` itself, the one named `name`, or the document's only one."""
-    if isinstance(source, Controller):
-        return source
-    if name is not None:
-        found = next((c for c in source.controllers if c.name == name), None)
-        if found is None:
-            raise ModelError([error(f"no controller '{name}' to export to {fmt}", None, code="export")],
-                             source.sources())
-        return found
-    if len(source.controllers) != 1:
-        raise ModelError([error(f"{fmt} holds one controller, but {source.path} has {len(source.controllers)}",
-                                None, "name the controller to export", code="export")], source.sources())
-    return source.controllers[0]
-
-
-def refuse(problems: list[Diagnostic], diagnostics: list[Diagnostic] | None, sources: dict[str, str]) -> None:
-    """Raise `ModelError` with every problem when one is an error; otherwise pass the warnings on."""
-    if any(d.severity == "error" for d in problems):
-        raise ModelError(problems, sources)
-    if diagnostics is not None:
-        diagnostics.extend(problems)
-
-
-def clamp_note(c, tool: str, out: list) -> None:
-    """A note naming the inputs that clamp (`outside clamp`): `tool` has no such setting, it evaluates an
-    input outside its range where it is (as `outside extrapolate`)."""
-    clamped = [v.name for v in c.inputs if v.outside == "clamp"]
-    if clamped:
-        out.append(Diagnostic("note", f"{tool} evaluates an input outside its range where it is; this "
-                              f"controller clamps {', '.join(clamped)} to the range: results differ only for "
-                              "values outside it", c.span,
-                              "write 'outside extrapolate' in an input to say it", "export"))
+def reverse(table: dict) -> dict:
+    """A foreign-name -> our-name table turned round: our name -> the first foreign name for it (the name
+    a writer gives back where several foreign names read as one of ours)."""
+    return {ours: foreign for foreign, ours in reversed(table.items())}

@@ -21,7 +21,8 @@ import re
 from dataclasses import dataclass, field
 
 from fuzzyrules.errors import Diagnostic, Span, error, warning
-from fuzzyrules.interop.common import Namer, clamp_note, controller_of, make, number, refuse
+from fuzzyrules.interop.common import Namer, make, number
+from fuzzyrules.interop.writing import clamp_note, controller_of, refuse
 from fuzzyrules.model import terms as mt
 from fuzzyrules.model.base import Ref
 from fuzzyrules.model.controller import Controller, DefaultValue, NoFireDefault, Settings
