@@ -134,4 +134,7 @@ def number(v: float) -> str:
 def reverse(table: dict) -> dict:
     """A foreign-name -> our-name table turned round: our name -> the first foreign name for it (the name
     a writer gives back where several foreign names read as one of ours)."""
-    return {ours: foreign for foreign, ours in reversed(table.items())}
+    out: dict = {}
+    for foreign, ours in table.items():
+        out.setdefault(ours, foreign)
+    return out
