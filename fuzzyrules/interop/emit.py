@@ -19,6 +19,7 @@ from collections.abc import Mapping
 
 from fuzzyrules.interop.common import number
 from fuzzyrules.interop.tables import tabulate_controller
+from fuzzyrules.interop.writing import nested
 from fuzzyrules.model import terms as mt
 from fuzzyrules.model.controller import INTEGRAL_DEFUZZIFIERS, Controller, Settings
 from fuzzyrules.model.document import Document
@@ -221,8 +222,7 @@ def expr_text(e, parent: type | None = None) -> str:
         return f"not {inner}" if isinstance(e.operand, (Proposition, NotExpr)) else f"not ({inner})"
     word = "and" if isinstance(e, AndExpr) else "or"
     text = f" {word} ".join(expr_text(o, type(e)) for o in e.operands)
-    nested = parent is type(e) or (parent is AndExpr and isinstance(e, OrExpr))
-    return f"({text})" if nested else text
+    return f"({text})" if nested(e, parent) else text
 
 
 def rule_text(rule: Rule) -> str:
