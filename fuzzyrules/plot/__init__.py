@@ -8,6 +8,11 @@ saved, and no backend is selected. `to_png` renders one to PNG bytes.
     fig = surface_figure(doc, "attraction", "VR", resolution=81)     # 15 x 4.5 in: T1 | IT2 | IT2 - T1
     for target in plot_targets(doc):                                 # every variable and output surface
         png = to_png(render(doc, target))
+
+Modules: `membership` and `surface` (the figures above), `trajectory` (closed-loop runs, one or side by
+side), `scene` (what a run looks like on axes, shared by those figures and the GIF), `gif` (an animated
+run). It stands on matplotlib (never pyplot), the model, the compiler (surfaces) and the simulator's
+results and scenarios (trajectories); nothing but the CLI imports it, and only inside its commands.
 """
 
 from __future__ import annotations
