@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from fuzzyrules.errors import Diagnostic, Span, error, warning
 from fuzzyrules.model.document import Document
+from fuzzyrules.suggest import did_you_mean
 
 
 class TextReader:
@@ -30,6 +31,14 @@ class TextReader:
 
     def note(self, message: str, span: Span | None, hint: str | None = None, code: str = "import") -> None:
         self.out.append(Diagnostic("note", message, span, hint, code))
+
+
+def unknown_name(what: str, name: str, known, span: Span | None, code: str, *, hint: str | None = None,
+                 like: str | None = None, more: str = "") -> Diagnostic:
+    """`unknown WHAT 'NAME' (known: A, B, ...MORE)` at `span`, hinting at the known names closest to
+    `like` (the name as the format compares it; default `name`), else `hint`."""
+    return error(f"unknown {what} '{name}' (known: {', '.join(known)}{more})", span,
+                 did_you_mean(name if like is None else like, known) or hint, code)
 
 
 def read_guarded(reader, path: str, unforeseen: tuple[type[Exception], ...]

@@ -8,6 +8,7 @@ problem when one is an error, and otherwise hands the notes to the caller.
 from __future__ import annotations
 
 from fuzzyrules.errors import Diagnostic, ModelError, Span, error
+from fuzzyrules.interop.common import number
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.model.document import Document
 from fuzzyrules.model.rules import AndExpr, OrExpr
@@ -84,6 +85,12 @@ class Writer:
         if t.fou is not None:
             message = f"the footprint of term '{t.name}' is left out ({self.FORMAT} is type-1)"
             self.out.append(export_note(message, t.fou.span or t.span))
+
+    def full_height(self, t, what: str) -> None:
+        """Refuse a term whose shape does not reach 1: `what` (the format's membership functions) do."""
+        s = t.shape
+        if getattr(s, "height", 1.0) != 1.0:
+            self.refuse(f"term '{t.name}' has height {number(s.height)}; {what} reach 1", s.span or t.span)
 
 
 def write_with(writer: type[Writer], source: Document | Controller, name: str | None,

@@ -10,9 +10,9 @@ from fuzzyrules.errors import error
 from fuzzyrules.interop.common import number
 from fuzzyrules.interop.fcl.names import ACCU_METHODS, ACT_METHODS, AND_METHODS, OR_METHODS
 from fuzzyrules.interop.fcl.tokens import SECTIONS, Syntax
+from fuzzyrules.interop.reading import unknown_name
 from fuzzyrules.model.base import Ref
 from fuzzyrules.model.rules import AndExpr, Assignment, NotExpr, OrExpr, Proposition, Rule
-from fuzzyrules.suggest import did_you_mean
 
 
 class RuleReading:
@@ -33,8 +33,8 @@ class RuleReading:
                     method = self.name(f"an {key} method")
                     table = {"AND": AND_METHODS, "OR": OR_METHODS, "ACT": ACT_METHODS, "ACCU": ACCU_METHODS}[key]
                     if method.key() not in table:
-                        self.out.append(error(f"unknown {key} method '{method.text}' (known: {', '.join(table)})",
-                                              method.span, did_you_mean(method.key(), table), "import-unknown"))
+                        self.out.append(unknown_name(f"{key} method", method.text, table, method.span, "import-unknown",
+                                                like=method.key()))
                     elif key in ("AND", "OR"):
                         if block["rules"]:  # jFuzzyLogic refuses it: the rules before used the old pair
                             self.out.append(error(f"{key} must come before the rules", tok.span,

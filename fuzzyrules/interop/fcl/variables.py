@@ -12,6 +12,7 @@ from fuzzyrules.errors import Span, error, warning
 from fuzzyrules.interop.common import make, number
 from fuzzyrules.interop.fcl.names import DEFUZZ_METHODS, FUNCTIONS, SHAPES
 from fuzzyrules.interop.fcl.tokens import SECTIONS, Syntax, Tok
+from fuzzyrules.interop.reading import unknown_name
 from fuzzyrules.model import terms as mt
 from fuzzyrules.suggest import did_you_mean
 
@@ -85,9 +86,8 @@ class VariableReading:
                     self.expect(":")
                     method = self.name("a defuzzification method")
                     if method.key() not in DEFUZZ_METHODS:
-                        self.out.append(error(f"unknown defuzzification method '{method.text}' (known: "
-                                              f"{', '.join(DEFUZZ_METHODS)})", method.span,
-                                              did_you_mean(method.key(), DEFUZZ_METHODS), "import-unknown"))
+                        self.out.append(unknown_name("defuzzification method", method.text, DEFUZZ_METHODS,
+                                                method.span, "import-unknown", like=method.key()))
                     else:
                         v["method"] = (method.key(), method.span)
                     self.expect(";")
@@ -176,8 +176,7 @@ class VariableReading:
                 depth -= 1
             if t.kind == "name" and self.at("("):
                 if t.key() not in FUNCTIONS:
-                    self.out.append(error(f"unknown function '{t.text}' (known: {', '.join(FUNCTIONS)})", t.span,
-                                          did_you_mean(t.key(), FUNCTIONS), "import-unknown"))
+                    self.out.append(unknown_name("function", t.text, FUNCTIONS, t.span, "import-unknown", like=t.key()))
                     parts.append(t.text.lower())
                     continue
                 parts.append(FUNCTIONS[t.key()])

@@ -120,8 +120,7 @@ class FclWriter(Writer):
     def term(self, t: mt.Term, v: Variable) -> str:
         s = t.shape
         self.footprint_note(t)
-        if getattr(s, "height", 1.0) != 1.0:
-            self.refuse(f"term '{t.name}' has height {number(s.height)}; FCL terms reach 1", s.span or t.span)
+        self.full_height(t, "FCL terms")
         if s.kind == "discrete":
             return " ".join(f"({number(x)}, {number(y)})" for x, y in s.points)
         if s.kind == "cosine":

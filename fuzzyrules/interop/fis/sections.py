@@ -11,8 +11,7 @@ import re
 from dataclasses import dataclass, field
 
 from fuzzyrules.errors import Span, error, warning
-from fuzzyrules.interop.reading import TextReader
-from fuzzyrules.suggest import did_you_mean
+from fuzzyrules.interop.reading import TextReader, unknown_name
 
 SECTION = re.compile(r"\s*\[\s*(System|Input|Output|Rules)\s*(\d*)\s*\]\s*$", re.IGNORECASE)
 KEY = re.compile(r"\s*([A-Za-z]\w*)\s*=\s*(.*?)\s*$")
@@ -125,9 +124,8 @@ class Source(TextReader):
         """(MATLAB name, our name) of one operator line; unknown names are reported."""
         name = self.string(system, key, default) or default
         if name not in table:
-            self.out.append(error(f"unknown {key} '{name}' (known: {', '.join(table)})", system.keys[key.lower()].span,
-                                  did_you_mean(name, table) or "custom MATLAB functions cannot be imported",
-                                  "import-unknown"))
+            self.out.append(unknown_name(key, name, table, system.keys[key.lower()].span, "import-unknown",
+                                    hint="custom MATLAB functions cannot be imported"))
             return name, table[default]
         return name, table[name]
 

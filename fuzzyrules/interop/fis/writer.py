@@ -106,9 +106,7 @@ class FisWriter(Writer):
             self.refuse(f"MATLAB has no membership function for {shape.kind} (term '{t.name}')", shape.span or t.span,
                         f"MATLAB has {', '.join(sorted(set(SHAPES_OUT)))}")
             return "'trimf',[0 0 0]"
-        if getattr(shape, "height", 1.0) != 1.0:
-            self.refuse(f"term '{t.name}' has height {number(shape.height)}; MATLAB MFs reach 1",
-                        shape.span or t.span)
+        self.full_height(t, "MATLAB MFs")
         matlab, fields = SHAPES_OUT[shape.kind]
         if shape.kind == "ramp" and shape.end < shape.start:
             matlab, fields = "linzmf", SHAPES["linzmf"][1]

@@ -11,7 +11,7 @@ import re
 from dataclasses import dataclass, field
 
 from fuzzyrules.errors import Span
-from fuzzyrules.interop.reading import TextReader
+from fuzzyrules.interop.reading import TextReader, unknown_name
 from fuzzyrules.suggest import did_you_mean
 
 KEYS = {
@@ -135,7 +135,6 @@ class Source(TextReader):
         if line is None or line.value in ("", "none"):
             return None
         if line.value not in table:
-            self.err(f"unknown {what} '{line.value}' (known: {', '.join(table)}, none)", self.value_span(line),
-                     did_you_mean(line.value, table), "fll-name")
+            self.out.append(unknown_name(what, line.value, table, self.value_span(line), "fll-name", more=", none"))
             return None
         return table[line.value]

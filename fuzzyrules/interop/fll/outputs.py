@@ -7,9 +7,9 @@ from typing import TYPE_CHECKING
 
 from fuzzyrules.errors import Span
 from fuzzyrules.interop.fll.names import FL_MONOTONIC, INTEGRAL, S_NORMS, VALUE_TERMS, WEIGHTED, WEIGHTED_TYPES
+from fuzzyrules.interop.reading import unknown_name
 from fuzzyrules.model import terms as mt
 from fuzzyrules.model.controller import INTEGRAL_DEFUZZIFIERS
-from fuzzyrules.suggest import did_you_mean
 
 if TYPE_CHECKING:
     from fuzzyrules.interop.fll.engine import VariableInfo
@@ -69,8 +69,8 @@ class OutputReading:
                              f"'{info.name}' has {', '.join(bad)}", span, code="fll-defuzzifier")
         else:
             known = (*INTEGRAL, "WeightedAverage", "WeightedSum")
-            self.err(f"unknown defuzzifier '{name}' (known: {', '.join(known)})",
-                     self.at(line.number, name_column, len(name)), did_you_mean(name, known), "fll-name")
+            self.out.append(unknown_name("defuzzifier", name, known, self.at(line.number, name_column, len(name)),
+                                    "fll-name"))
             return
         agg = info.keys.get("aggregation")
         info.aggregation = self.norm(agg, S_NORMS, "aggregation")

@@ -15,6 +15,7 @@ from fuzzyrules.errors import Span
 from fuzzyrules.interop.common import make
 from fuzzyrules.interop.fll.engine import Block
 from fuzzyrules.interop.fll.names import ACTIVATIONS, COMPARATORS, S_NORMS, T_NORMS
+from fuzzyrules.interop.reading import unknown_name
 from fuzzyrules.model.base import Ref
 from fuzzyrules.model.rules import HEDGES, Activation, AndExpr, Assignment, OrExpr, Proposition, Rule
 from fuzzyrules.suggest import did_you_mean
@@ -59,8 +60,8 @@ class BlockReading:
             return Activation()
         (name, column), *params = line.words()
         if name not in ACTIVATIONS:
-            self.err(f"unknown activation '{name}' (known: {', '.join(ACTIVATIONS)})",
-                     self.at(line.number, column, len(name)), did_you_mean(name, ACTIVATIONS), "fll-name")
+            self.out.append(unknown_name("activation", name, ACTIVATIONS, self.at(line.number, column, len(name)),
+                                    "fll-name"))
             return Activation()
         kind = ACTIVATIONS[name]
         span = self.value_span(line)

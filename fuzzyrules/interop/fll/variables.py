@@ -10,9 +10,9 @@ from fuzzyrules.errors import Span
 from fuzzyrules.interop.common import Namer, make, number
 from fuzzyrules.interop.fll.engine import VariableInfo
 from fuzzyrules.interop.fll.names import TERMS, fl_identifier
+from fuzzyrules.interop.reading import unknown_name
 from fuzzyrules.model import terms as mt
 from fuzzyrules.model.base import Ref
-from fuzzyrules.suggest import did_you_mean
 
 if TYPE_CHECKING:
     from fuzzyrules.interop.fll.engine import Engine
@@ -145,8 +145,8 @@ class VariableReading:
         cls = TERMS.get(kind)
         if cls is None:
             known = (*TERMS, "Constant", "Linear", "Function", "Discrete")
-            self.err(f"unknown term kind '{kind}' (known: {', '.join(known)})",
-                     self.at(line.number, kind_column, len(kind)), did_you_mean(kind, known), "fll-term")
+            self.out.append(unknown_name("term kind", kind, known, self.at(line.number, kind_column, len(kind)),
+                                    "fll-term"))
             return None
         names = mt.positional_params(cls)
         if len(values) not in (len(names), len(names) + 1):
