@@ -2,7 +2,7 @@
 
 Building never stops at the first problem: each one becomes a located diagnostic, and a node whose
 parameters are invalid is kept unvalidated (`model_construct`) so that later checks still see it.
-The builder joins one mixin a section of the language (`fuzzyrules.dsl.build`); this module builds the
+The builder joins one mixin a section of the language (`fuzzyrules.dsl.builders`); this module builds the
 document and its controllers.
 """
 
@@ -10,13 +10,13 @@ from __future__ import annotations
 
 from lark import Tree
 
-from fuzzyrules.dsl.build.base import Base
-from fuzzyrules.dsl.build.numbers import CONSTANTS, MAX_MAGNITUDE, NumberBuilding
-from fuzzyrules.dsl.build.rules import MAX_NESTING, RuleBuilding
-from fuzzyrules.dsl.build.settings import MAX_RESOLUTION, SETTING_FIELDS, SettingBuilding
-from fuzzyrules.dsl.build.systems import SystemBuilding
-from fuzzyrules.dsl.build.terms import TermBuilding
-from fuzzyrules.dsl.build.variables import MAX_RANGE, VariableBuilding
+from fuzzyrules.dsl.builders.base import Base
+from fuzzyrules.dsl.builders.numbers import CONSTANTS, MAX_MAGNITUDE, NumberBuilding
+from fuzzyrules.dsl.builders.rules import MAX_NESTING, RuleBuilding
+from fuzzyrules.dsl.builders.settings import MAX_RESOLUTION, SETTING_FIELDS, SettingBuilding
+from fuzzyrules.dsl.builders.systems import SystemBuilding
+from fuzzyrules.dsl.builders.terms import TermBuilding
+from fuzzyrules.dsl.builders.variables import MAX_RANGE, VariableBuilding
 from fuzzyrules.errors import Diagnostic
 from fuzzyrules.model.controller import Controller, NoFireError, Settings
 from fuzzyrules.model.document import Document, Use
