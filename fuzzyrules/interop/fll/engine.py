@@ -22,9 +22,7 @@ from fuzzyrules.model.rules import Activation, Rule, RulesBlock
 from fuzzyrules.model.variables import Variable
 
 if TYPE_CHECKING:
-    from fuzzyrules.interop.fll.lines import Line
-    from fuzzyrules.interop.fll.reader import Reader
-    from fuzzyrules.interop.fll.rules import Token
+    from fuzzyrules.interop.fll.lines import Line, Source, Token
 
 
 @dataclass
@@ -95,7 +93,7 @@ class Engine:
     def find(self, fl_name: str) -> VariableInfo | None:
         return next((v for v in self.all if v.fl_name == fl_name), None)
 
-    def controller(self, reader: Reader, blocks: list[Block]) -> Controller:
+    def controller(self, reader: Source, blocks: list[Block]) -> Controller:
         reader_checks(reader, blocks, self.outputs)
         self.disabled(reader, blocks)
         outputs = [v for v in self.outputs if v.enabled]
@@ -124,7 +122,7 @@ class Engine:
                     no_fire=NoFireDefault(values=defaults) if defaults else NoFireError(), inputs=inputs,
                     outputs=outs, body=tuple(body))
 
-    def disabled(self, reader: Reader, blocks: list[Block]) -> None:
+    def disabled(self, reader: Source, blocks: list[Block]) -> None:
         """Disabled outputs are left out with the consequents that set them; a disabled input in a rule
         (fuzzylite gives its propositions 0) cannot be expressed."""
         for v in self.all:
@@ -193,7 +191,7 @@ class Engine:
         return out
 
 
-def reader_checks(reader: Reader, blocks: list[Block], outputs: list[VariableInfo]) -> None:
+def reader_checks(reader: Source, blocks: list[Block], outputs: list[VariableInfo]) -> None:
     """What fuzzylite would refuse at evaluation: an `and` / `or` under `none`, an implication missing
     where a rule sets a sampled output."""
     integral = {v.name for v in outputs if v.defuzzifier in INTEGRAL_DEFUZZIFIERS}

@@ -47,6 +47,15 @@ class Section:
 
 
 
+@dataclass
+class Token:
+    """One word of a rule, with its 1-based line and column."""
+
+    text: str
+    line: int
+    column: int
+
+
 class Source(TextReader):
     """One `.fll` text as lines and sections; problems collect in `self.out`, descriptions in
     `self.comments` (for `emit_document`)."""

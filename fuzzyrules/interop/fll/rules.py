@@ -8,12 +8,12 @@ spells them (`fl_identifier`), which the parser maps to the model's names.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from fuzzyrules.errors import Span
 from fuzzyrules.interop.common import make
 from fuzzyrules.interop.fll.engine import Block
+from fuzzyrules.interop.fll.lines import Token
 from fuzzyrules.interop.fll.names import ACTIVATIONS, COMPARATORS, S_NORMS, T_NORMS
 from fuzzyrules.interop.reading import unknown_name
 from fuzzyrules.model.base import Ref
@@ -114,13 +114,6 @@ class BlockReading:
             where = self.at(e.token.line, e.token.column, len(e.token.text)) if e.token is not None else span
             self.err(e.message, where, e.hint, "fll-rule")
             return None
-
-
-@dataclass
-class Token:
-    text: str
-    line: int
-    column: int
 
 
 class RuleError(Exception):
