@@ -142,7 +142,7 @@ class PyIT2FLSController:
 
 def membership_mismatch(controller, samples: int = 2001) -> float:
     """Largest |peer - fuzzyrules| over lower and upper MFs of every input term, on a grid of each universe."""
-    from fuzzyrules.compile.fou import interval_pair
+    from fuzzyrules.model.footprint import interval_pair
 
     worst = 0.0
     for v in controller.inputs:

@@ -1,7 +1,7 @@
 """fuzzyrules: fuzzy controllers written in `.rules` files, compiled to T1 / IT2 numpy evaluators.
 
 The pipeline, one pure stage each: text -> tree (`dsl.parser`) -> model (`dsl.transformer`) ->
-diagnostics (`model.check`) -> evaluator (`compile`).
+diagnostics (`checks`) -> evaluator (`compile`); see docs/ARCHITECTURE.md.
 
 The public names below are imported on first use (PEP 562), so that `import fuzzyrules.errors`, or a
 command that only checks files, does not pay for the compiler and numba.

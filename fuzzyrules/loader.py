@@ -57,7 +57,7 @@ def _read_text(path: Path) -> tuple[str | None, Diagnostic | None]:
 
 def read_text(text: str, path: str = "<text>", *, check: bool = True, _stack: tuple[str, ...] = ()) -> Loaded:
     """Parse and build `text` (as if read from `path`), resolve its `use` items relative to it, check it."""
-    from fuzzyrules.model.check import check as run_checks  # the checks import the compiler's kernels
+    from fuzzyrules.checks import check as run_checks, remember  # numpy: only when a file is read
 
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark, as some editors write it
     if len(text) > MAX_SOURCE_BYTES:
@@ -91,7 +91,7 @@ def read_text(text: str, path: str = "<text>", *, check: bool = True, _stack: tu
     document = document.model_copy(update={"used": tuple(used)})
     if check:
         diagnostics.extend(run_checks(document))
-        document._errors = tuple(d for d in diagnostics if d.severity == "error")
+        remember(document, diagnostics)
     return Loaded(document, sort_diagnostics(diagnostics), sources)
 
 

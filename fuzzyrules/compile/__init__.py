@@ -1,7 +1,8 @@
 """Model -> numpy evaluators (T1 or IT2), for controllers and hierarchical systems.
 
-The evaluators (and with them numba) are imported on first use: the checks stand on this package's
-kernels (`membership`, `fou`, `sampling`) without paying for the compiled engine.
+It stands on the model, the checks (a document with errors does not compile), `fuzzyrules.shapes` and
+`typereduce`. The evaluators (and with them numba) are imported on first use, so that `import fuzzyrules`
+stays light.
 """
 
 from __future__ import annotations
@@ -54,8 +55,11 @@ def compile(document: Document, name: str | None = None, kind: str = "t1", *, re
     if reducer is not None and reducer not in ("km", "ekm", "eiasc", "exhaustive"):
         raise CompileError([error(f"unknown type reducer '{reducer}' (known: km, ekm, eiasc, exhaustive)", None,
                                   did_you_mean(reducer, ("km", "ekm", "eiasc", "exhaustive")))])
-    if document.errors():
-        raise CompileError(list(document.errors()), document.sources())
+    from fuzzyrules.checks import errors  # here: `import fuzzyrules` stays light
+
+    problems = errors(document)
+    if problems:
+        raise CompileError(list(problems), document.sources())
     target = _pick(document, name)
     options = dict(reducer=reducer, fou_scale=fou_scale, resolution=resolution, sampling=sampling, clamp=clamp)
     if target.kind == "system":

@@ -21,11 +21,13 @@ from fuzzyrules import _jit
 from fuzzyrules.compile import kernel
 from fuzzyrules.compile.antecedent import Antecedents
 from fuzzyrules.compile.bank import MembershipBank
-from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
-from fuzzyrules.compile.general import GeneralEvaluator, general_features
+from fuzzyrules.model.footprint import consequent_interval, footprint_problem, interval_pair, nominal
+from fuzzyrules.checks.controller import it2_problems
+from fuzzyrules.checks.features import general_features
+from fuzzyrules.compile.general import GeneralEvaluator
 from fuzzyrules.compile.inputs import prepare_matrix
 from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges
-from fuzzyrules.compile.sampling import sample_points
+from fuzzyrules.shapes.sampling import sample_points
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.typereduce import centroid_interval
@@ -179,8 +181,6 @@ class ControllerEvaluator:
         if not features:
             return False
         if kind == "it2":
-            from fuzzyrules.model.check_controller import it2_problems  # (the checks import this package)
-
             problems = it2_problems(controller)
             raise CompileError(problems or [error(f"interval type-2 evaluation does not support {what}", span,
                                                   "evaluate it as t1") for what, span in features[:1]])

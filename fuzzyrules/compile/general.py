@@ -1,7 +1,7 @@
 """The general T1 path: every feature of the language, with fuzzylite's semantics, batch-first.
 
 `ControllerEvaluator` sends a controller here when it uses something its fast paths do not (see
-`general_features`). One evaluation of N points follows fuzzylite's `Engine.process`:
+`fuzzyrules.checks.features`). One evaluation of N points follows fuzzylite's `Engine.process`:
 
 1. The rule blocks in source order (a table is a block with the controller's operators). A rule's
    activation degree is w_r = weight_r * A_r, A_r its antecedent under the block's t-norm / s-norm. The
@@ -42,10 +42,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fuzzyrules.compile.antecedent import degree, hedged
-from fuzzyrules.compile.fou import nominal
-from fuzzyrules.compile.membership import KERNELS
+from fuzzyrules.model.footprint import nominal
 from fuzzyrules.compile.operators import S_NORMS, T_NORMS
-from fuzzyrules.compile.sampling import sample_points
+from fuzzyrules.shapes.sampling import sample_points
 from fuzzyrules.errors import EvaluationError, error
 from fuzzyrules.model.controller import INTEGRAL_DEFUZZIFIERS, Controller
 from fuzzyrules.model.rules import Activation, Proposition, Rule, RulesBlock
@@ -56,51 +55,6 @@ CHUNK_ELEMENTS = 1 << 22
 WEIGHTED = ("cos", "weighted_sum", "tsukamoto", "tsukamoto_sum")
 _COMPARE = {"lt": np.less, "le": np.less_equal, "eq": np.equal, "ne": np.not_equal, "ge": np.greater_equal,
             "gt": np.greater}
-
-
-def general_features(c: Controller) -> list[tuple[str, object]]:
-    """What in `c` needs this path, as (what, span) pairs; empty when the fast paths evaluate it exactly.
-
-    The fast paths do centre of sets (rules sharing a consequent summed) and Mamdani centroid, one set of
-    operators, general activation, terms with kernels as inputs and constants / shapes as consequents.
-    """
-    s = c.settings
-    out: list[tuple[str, object]] = []
-    if s.activation.kind != "general":
-        out.append((f"activation {s.activation.kind}", s.activation.span or s.line("activation", c.span)))
-    for block in c.body:
-        if isinstance(block, RulesBlock):
-            own = {"and": (block.t_norm, s.t_norm), "or": (block.s_norm, s.s_norm),
-                   "implication": (block.implication, s.implication)}
-            out += [(f"a rules block's own '{k}'", block.span) for k, (mine, theirs) in own.items()
-                    if mine is not None and mine != theirs]
-            if block.activation is not None and block.activation.kind != "general":
-                out.append((f"activation {block.activation.kind}", block.activation.span or block.span))
-    for v in c.outputs:
-        o = s.for_output(v)
-        if o.defuzzifier not in ("cos", "centroid"):
-            out.append((f"defuzzify {o.defuzzifier}", v.span if o is not s else s.line("defuzzifier", c.span)))
-        if (o.defuzzifier, o.resolution, o.sampling, o.aggregation) != (s.defuzzifier, s.resolution, s.sampling,
-                                                                         s.aggregation):
-            out.append((f"output '{v.name}' with its own defuzzify / aggregation", v.span))
-        elif o.defuzzifier == "cos" and o.aggregation is not None:
-            out.append(("an aggregation grouping the firings of centre of sets", s.line("aggregation", c.span)))
-        if v.lock_previous:
-            out.append(("lock previous", v.span))
-        if v.lock_range:
-            out.append(("lock range", v.span))
-        out += [(f"{t.shape.kind} consequent '{t.name}'", t.span) for t in v.terms
-                if t.shape.kind in ("linear", "formula")]
-    for v in c.inputs:
-        out += [(f"{t.shape.kind} term '{t.name}' of an input", t.span) for t in v.terms
-                if t.shape.kind not in KERNELS]
-    outputs = set(c.output_names)
-    for rule in c.rules():
-        out += [(f"a condition on output '{p.variable.name}'", p.span) for p in rule.propositions()
-                if p.variable.name in outputs]
-        out += [(f"hedges on the consequent '{a.variable.name} is {' '.join(a.hedges)} {a.term.name}'", a.span)
-                for a in rule.consequents if a.hedges]
-    return out
 
 
 # ---------------------------------------------------------------- compiled plans
@@ -498,4 +452,4 @@ def _name(controller: Controller, output: str, t: int) -> str:
     return controller.variable(output).terms[t].name
 
 
-__all__ = ["GeneralEvaluator", "Trace", "general_features"]
+__all__ = ["GeneralEvaluator", "Trace"]

@@ -28,7 +28,7 @@ from collections.abc import Callable, Mapping
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzyrules.compile.membership import PARAMETERS
+from fuzzyrules.shapes import PARAMETERS
 
 __all__ = ["INVERTIBLE", "inverse"]
 

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzyrules.robot.kinematics import wrap
-from fuzzyrules.sim.target import Reference
+from fuzzyrules.control.reference import Reference
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,7 @@ import hashlib
 import math
 import re
 
+from fuzzyrules.checks import errors
 from fuzzyrules.compile import _pick
 from fuzzyrules.errors import CompileError, error
 from fuzzyrules.export_c import controller as ctl
@@ -62,8 +63,9 @@ def generate(document, name: str | None = None, *, prefix: str | None = None, ki
         raise CompileError([error(f"unknown type reducer '{reducer}' (known: {', '.join(REDUCERS)})")])
     if kind not in ("t1", "it2"):
         raise CompileError([error(f"unknown controller type '{kind}' (known: t1, it2)")])
-    if document.errors():
-        raise CompileError(list(document.errors()), document.sources())
+    problems = errors(document)
+    if problems:
+        raise CompileError(list(problems), document.sources())
     target = _pick(document, name)
     p = ident(prefix or target.name)
     if not re.fullmatch(r"[A-Za-z_]\w*", p):

@@ -20,8 +20,8 @@ import numpy as np
 from fuzzyrules.compile.antecedent import hedged as numpy_hedged
 from fuzzyrules.compile.general import GeneralEvaluator
 from fuzzyrules.export_c import formula_c, norms
-from fuzzyrules.export_c.controller import Generated, input_line, refuse, universe
 from fuzzyrules.export_c.cwriter import ident
+from fuzzyrules.export_c.generated import Generated, input_line, refuse, universe
 from fuzzyrules.export_c.shapes import Need, Unsupported, curve
 from fuzzyrules.model.controller import INTEGRAL_DEFUZZIFIERS
 from fuzzyrules.model.rules import AndExpr, NotExpr, Proposition

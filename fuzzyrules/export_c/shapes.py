@@ -1,5 +1,5 @@
-"""Membership functions as C expressions: the kernels of ``compile/membership.py`` and the IT2 pairs of
-``compile/fou.py``, operation for operation.
+"""Membership functions as C expressions: the kernels of ``fuzzyrules/shapes`` and the IT2 pairs of
+``model/footprint.py``, operation for operation.
 
 Each kernel is ``_finish(x, mu, height) = mu * height + 0.0`` of its unit-height curve; parameters that the
 numpy code derives before touching x (``b - a``, ``-slope``, ``center - width / 2``) are computed here in
@@ -11,7 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from fuzzyrules.compile.membership import _TINY_RADIUS, peak
+from fuzzyrules.shapes import peak
+from fuzzyrules.shapes.base import TINY_RADIUS
 from fuzzyrules.export_c.cwriter import num, table
 
 
@@ -88,8 +89,8 @@ def _z_spline(x: str, a: float, b: float, need: Need) -> str:
 
 def _circle(x: str, c: float, r: float, need: Need) -> str:
     """sqrt(max(r^2 - (x - c)^2, 0)) / r (r > 0) as `arc` / `semi_ellipse`; in units of r where r^2 would
-    under- or overflow (the engine's `_TINY_RADIUS`)."""
-    if _TINY_RADIUS < r < 1.0 / _TINY_RADIUS:
+    under- or overflow (the engine's `TINY_RADIUS`)."""
+    if TINY_RADIUS < r < 1.0 / TINY_RADIUS:
         return need.call("fz_circle", x, need.n(c), need.n(r * r), need.n(r))
     return need.call("fz_quarter", f"({x} - {need.n(c)}) / {need.n(r)}")
 

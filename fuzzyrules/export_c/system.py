@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from fuzzyrules.compile.system import _stages
 from fuzzyrules.errors import CompileError, error
 from fuzzyrules.export_c import controller as ctl
+from fuzzyrules.export_c import generated
 from fuzzyrules.export_c.shapes import Need
 from fuzzyrules.model.system import Signal
 
@@ -30,7 +31,7 @@ class GeneratedSystem:
 
 
 def generate(document, system, kind: str, reducer: str | None, need: Need) -> GeneratedSystem:
-    controllers: dict[str, ctl.Generated] = {}
+    controllers: dict[str, generated.Generated] = {}
     for instance in system.instances():
         definition = document.find(instance.controller.name)
         if definition is None or definition.kind != "controller":
@@ -38,7 +39,7 @@ def generate(document, system, kind: str, reducer: str | None, need: Need) -> Ge
         if definition.name not in controllers:
             controllers[definition.name] = gen = ctl.generate(definition, kind, reducer, need)
             if gen.stateful:
-                raise ctl.refuse(f"lock previous in controller '{definition.name}' of a system", gen.state_span,
+                raise generated.refuse(f"lock previous in controller '{definition.name}' of a system", gen.state_span,
                                  "export the controller on its own (its entry point then takes a state)")
     ports = {i.name.name: tuple(o for o, _ in controllers[i.controller.name].outputs) for i in system.instances()}
     signals = tuple(f"{i.name.name}.{p}" for i in system.instances() for p in ports[i.name.name])
@@ -51,7 +52,7 @@ def generate(document, system, kind: str, reducer: str | None, need: Need) -> Ge
              f"for (i = 0; i < {n_in}; ++i) {{",
              "    if (in[i] != in[i]) return FZ_NAN_INPUT;", "}"]
     for k, var in enumerate(system.inputs):
-        lines.append(ctl.input_line(k, var.name, *ctl.universe(var), need))
+        lines.append(generated.input_line(k, var.name, *generated.universe(var), need))
     for stage in _stages(system, ports):
         for instance in stage:
             gen = controllers[instance.controller.name]
@@ -79,5 +80,5 @@ def generate(document, system, kind: str, reducer: str | None, need: Need) -> Ge
     reals = max(g.reals for g in controllers.values()) + n_in + len(controllers) + n_sig
     summary = f"system, {len(system.instances())} instances of " + ", ".join(
         f"{g.name} ({g.summary})" for g in controllers.values())
-    return GeneratedSystem(system.name, text, tuple((v.name, *ctl.universe(v), units[v.name]) for v in system.inputs),
+    return GeneratedSystem(system.name, text, tuple((v.name, *generated.universe(v), units[v.name]) for v in system.inputs),
                            outputs, signals, output_signals, reals, summary)

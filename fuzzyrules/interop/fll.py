@@ -962,7 +962,7 @@ def read_fll(text: str, path: str = "<fll>") -> tuple[Document | None, list[Diag
     emitting it and reading the text back gives the same model. The engines' descriptions go along as
     comments for `emit_document`.
     """
-    from fuzzyrules.model.check import check
+    from fuzzyrules.checks import check
 
     reader = _Reader(text.removeprefix("\ufeff"), path)
     document = reader.document()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from pydantic import Field, PrivateAttr
+from pydantic import Field
 
 from fuzzyrules.model.base import Node
 from fuzzyrules.model.controller import Controller
@@ -24,15 +24,6 @@ class Document(Node):
     controllers: tuple[Controller, ...] = ()
     systems: tuple[System, ...] = ()
     used: tuple[Document, ...] = Field(default=(), exclude=True, repr=False)
-    _errors: tuple | None = PrivateAttr(default=None)
-
-    def errors(self) -> tuple:
-        """The error diagnostics of this file's checks (cached; `fuzzyrules.read` fills the cache)."""
-        if self._errors is None:
-            from fuzzyrules.model.check import check  # the checks use the compiler's kernels
-
-            self._errors = tuple(d for d in check(self) if d.severity == "error")
-        return self._errors
 
     def local(self, name: str) -> Controller | System | None:
         """The controller or system called `name` defined in this file."""

@@ -1,7 +1,7 @@
 """Membership-function shapes and interval type-2 footprints of uncertainty (FOU).
 
 A `Term` declares its nominal (type-1) shape and, optionally, how its FOU is built, so one file compiles
-to both T1 and IT2. Parameter names match the kernels in `fuzzyrules.compile.membership`.
+to both T1 and IT2. Parameter names match the kernels in `fuzzyrules.shapes`.
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
+from fuzzyrules.model.footprint import consequent_interval, footprint_problem, interval_pair, nominal
 from fuzzyrules.errors import CompileError, error
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.model.document import Document

@@ -16,7 +16,7 @@ import pytest
 
 import fuzzyrules
 from fuzzyrules import CompileError, EvaluationError
-from fuzzyrules.compile.fou import consequent_interval, interval_pair
+from fuzzyrules.model.footprint import consequent_interval, interval_pair
 from fuzzyrules.model.controller import S_NORMS, T_NORMS
 
 ROOT = Path(__file__).resolve().parents[2]

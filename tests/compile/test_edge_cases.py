@@ -335,7 +335,7 @@ def test_an_empty_controller_explains_nothing(kind):
 
 
 def test_a_huge_sigma_is_a_flat_gaussian_not_an_overflow():
-    from fuzzyrules.compile.membership import gaussian
+    from fuzzyrules.shapes import gaussian
 
     np.testing.assert_array_equal(gaussian(np.array([-1e200, 0.0, 5.0, 1e200]), 0.0, 1e300), [1.0, 1.0, 1.0, 1.0])
 

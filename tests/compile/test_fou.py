@@ -1,4 +1,4 @@
-"""Tests of the IT2 footprints of uncertainty (`fuzzyrules.compile.fou`).
+"""Tests of the IT2 footprints of uncertainty (`fuzzyrules.model.footprint`, `fuzzyrules.shapes.footprint`).
 
 Expected lower/upper memberships are computed by hand from the formulas of fou.py's docstring
 (k = fou_scale):
@@ -20,8 +20,8 @@ import pytest
 
 import fuzzyrules
 from fuzzyrules import CompileError
-from fuzzyrules.compile.fou import consequent_interval, interval_pair
-from fuzzyrules.compile.membership import KERNELS
+from fuzzyrules.model.footprint import consequent_interval, interval_pair
+from fuzzyrules.shapes import KERNELS
 
 e = math.exp
 

@@ -15,8 +15,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from fuzzyrules.compile import membership as m
-from fuzzyrules.compile.membership import EMPTY_SUPPORT, KERNELS, peak, support
+from fuzzyrules import shapes as m
+from fuzzyrules.shapes import EMPTY_SUPPORT, KERNELS, peak, support
+from fuzzyrules.shapes.fuzzylite import EDGES
 from fuzzyrules.compile.tsukamoto import INVERTIBLE, inverse
 
 inf, nan = math.inf, math.nan
@@ -440,7 +441,7 @@ def test_values_in_range(kind, data):
 @given(data=st.data())
 def test_edges_are_monotonic(kind, data):
     params = draw_params(kind, data)
-    lo, hi = params[m._EDGES[kind][0]], params[m._EDGES[kind][1]]
+    lo, hi = params[EDGES[kind][0]], params[EDGES[kind][1]]
     x = np.sort(np.concatenate([np.array(data.draw(st.lists(COORD, min_size=2, max_size=30))), [lo, hi, -inf, inf]]))
     mu = KERNELS[kind](x, **params)
     steps = np.diff(mu)
@@ -659,7 +660,7 @@ def test_one_symmetric_consequent_gives_its_centre(shape):
 
 
 def test_footprints_that_need_another_shape_are_explained():
-    from fuzzyrules.compile.fou import footprint_problem
+    from fuzzyrules.model.footprint import footprint_problem
     from fuzzyrules.model import terms as mt
 
     ramp = mt.Ramp(start=0, end=1)

@@ -11,8 +11,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from fuzzyrules.compile import membership as m
-from fuzzyrules.compile.membership import KERNELS, PARAMETERS, peak, support
+from fuzzyrules import shapes as m
+from fuzzyrules.shapes import KERNELS, PARAMETERS, peak, support
 from tests.compile.test_fuzzylite_terms import TABLES as FUZZYLITE_TABLES
 
 inf, nan = math.inf, math.nan
@@ -513,11 +513,10 @@ def test_invalid_parameters_rejected(kind, params):
 
 
 def test_registry():
-    assert list(KERNELS) == [
-        "triangle", "trapezoid", "gaussian", "gaussian2", "bell", "sigmoid",
-        "zshape", "sshape", "pishape", "rectangle", "constant",
-        "ramp", "spike", "cosine", "concave", "binary", "sigmoid_difference", "sigmoid_product",
-        "arc", "semi_ellipse", "discrete",
+    assert list(KERNELS) == [  # by family: basic, gaussians, curves, fuzzylite
+        "triangle", "trapezoid", "rectangle", "constant", "gaussian", "gaussian2", "bell",
+        "sigmoid", "zshape", "sshape", "pishape", "sigmoid_difference", "sigmoid_product",
+        "ramp", "spike", "cosine", "concave", "binary", "arc", "semi_ellipse", "discrete",
     ]  # fmt: skip
     assert PARAMETERS["triangle"] == ("a", "b", "c", "height")
     assert PARAMETERS["gaussian2"] == ("mean1", "sigma1", "mean2", "sigma2", "height")

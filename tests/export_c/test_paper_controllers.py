@@ -74,7 +74,7 @@ def test_attraction_is_the_engine_bit_for_bit_with_the_same_exp(kind, reducer, t
     c, ev = c_evaluator(ATTRACTION, "attraction", kind, reducer, folder=tmp_path)
     pts = points(ev.universes, N // 4, seed=1, extra=_breakpoints(ATTRACTION, "attraction"))
     out, rc = c.evaluate_raw(pts)
-    for module in ("fuzzyrules.compile.bank", "fuzzyrules.compile.membership"):
+    for module in ("fuzzyrules.compile.bank", "fuzzyrules.shapes"):
         monkeypatch.setattr(importlib.import_module(module), "np", _LibmExp())
     got = agreement(out, ev.evaluate(pts), ev.outputs, [200.0, 200.0])
     assert got.max_abs == 0.0 and got.equal == 1.0, got

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 import fuzzyrules
-from fuzzyrules.compile.membership import KERNELS
+from fuzzyrules.shapes import KERNELS
 from fuzzyrules.interop.convert import import_text
 from fuzzyrules.model.controller import INTEGRAL_DEFUZZIFIERS, NoFireDefault, DefaultValue
 from fuzzyrules.model.base import Ref

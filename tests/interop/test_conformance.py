@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import fuzzyrules
-from fuzzyrules.compile.membership import KERNELS
+from fuzzyrules.shapes import KERNELS
 from fuzzyrules.model.rules import RulesBlock
 
 from ..conftest import CONFORMANCE, require_conformance

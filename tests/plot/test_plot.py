@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from typer.testing import CliRunner
 
 import fuzzyrules
-from fuzzyrules.compile.fou import consequent_interval, interval_pair
+from fuzzyrules.model.footprint import consequent_interval, interval_pair
 from fuzzyrules.errors import CompileError, EvaluationError
 from fuzzyrules.plot import (
     PlotTarget, compute_surface, membership_figure, plot_targets, surface_figure, to_png,

@@ -8,7 +8,7 @@ from fuzzyrules.errors import Diagnostic
 from fuzzyrules.loader import read_text
 from fuzzyrules.model import Controller, Document, Variable
 from fuzzyrules.model import terms as mt
-from fuzzyrules.model.check import check
+from fuzzyrules.checks import check
 
 CONTROLLER = """\
 controller c {

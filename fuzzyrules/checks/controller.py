@@ -6,11 +6,12 @@ import math
 
 import numpy as np
 
-from fuzzyrules.compile.fou import footprint_problem
-from fuzzyrules.compile.membership import KERNELS, peak, support
-from fuzzyrules.compile.sampling import sample_points
+from fuzzyrules.model.footprint import footprint_problem
+from fuzzyrules.shapes import KERNELS, peak, support
+from fuzzyrules.shapes.sampling import sample_points
 from fuzzyrules.errors import Diagnostic, error, warning
-from fuzzyrules.model import coverage
+from fuzzyrules.checks import coverage
+from fuzzyrules.checks.features import general_features
 from fuzzyrules.model.controller import INTEGRAL_DEFUZZIFIERS, Controller
 from fuzzyrules.model.rules import NotExpr, Proposition, Rule, RulesBlock, RuleTable
 from fuzzyrules.model.terms import MONOTONIC_SHAPES
@@ -550,8 +551,6 @@ def it2_problems(c: Controller) -> Out:
     general path adds (other defuzzifiers and activations, per-block or per-output settings, locks, linear /
     formula consequents, conditions on outputs) has no interval meaning here.
     """
-    from fuzzyrules.compile.general import general_features
-
     return [error(f"interval type-2 evaluation does not support {what}", span,
                   "evaluate this controller as t1 (kind='t1'), or use only what IT2 supports: centre of sets or "
                   "centroid, general activation, one set of operators", "it2")

@@ -40,8 +40,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fuzzyrules.compile import fou
-from fuzzyrules.compile.membership import KERNELS, support
+from fuzzyrules.model import footprint as fou
+from fuzzyrules.shapes import KERNELS, support
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.model.rules import NotExpr, Proposition, Rule
 

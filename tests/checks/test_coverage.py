@@ -7,9 +7,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fuzzyrules.compile.membership import KERNELS
+from fuzzyrules.shapes import KERNELS
 from fuzzyrules.loader import read_text
-from fuzzyrules.model.coverage import Piece, analyze, pieces
+from fuzzyrules.checks.coverage import Piece, analyze, pieces
 
 
 def controller(text: str):
@@ -394,7 +394,7 @@ def it2_controllers(draw):
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(it2_controllers())
 def test_upper_only_regions_agree_with_dense_sampling(case):
-    from fuzzyrules.compile.fou import interval_pair
+    from fuzzyrules.model.footprint import interval_pair
 
     terms, rules = case
     decl = " ".join(
