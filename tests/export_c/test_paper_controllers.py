@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import importlib
 import math
+import pkgutil
 
 import numpy as np
 import pytest
 
 import fuzzyrules
+from fuzzyrules import shapes
 from fuzzyrules.export_c import generate
 from fuzzyrules.export_c.native import compile_strict
 
@@ -67,6 +69,9 @@ class _LibmExp:
         return out
 
 
+SHAPE_MODULES = [m.name for m in pkgutil.iter_modules(shapes.__path__)]  # the kernels' numpy
+
+
 @pytest.mark.parametrize("kind, reducer", CASES)
 def test_attraction_is_the_engine_bit_for_bit_with_the_same_exp(kind, reducer, tmp_path, monkeypatch):
     # the C performs the engine's operations: given the same exp (libm's), every value is the same double,
@@ -74,7 +79,7 @@ def test_attraction_is_the_engine_bit_for_bit_with_the_same_exp(kind, reducer, t
     c, ev = c_evaluator(ATTRACTION, "attraction", kind, reducer, folder=tmp_path)
     pts = points(ev.universes, N // 4, seed=1, extra=_breakpoints(ATTRACTION, "attraction"))
     out, rc = c.evaluate_raw(pts)
-    for module in ("fuzzyrules.compile.bank", "fuzzyrules.shapes"):
+    for module in ("fuzzyrules.compile.bank", *(f"fuzzyrules.shapes.{m}" for m in SHAPE_MODULES)):
         monkeypatch.setattr(importlib.import_module(module), "np", _LibmExp())
     got = agreement(out, ev.evaluate(pts), ev.outputs, [200.0, 200.0])
     assert got.max_abs == 0.0 and got.equal == 1.0, got
