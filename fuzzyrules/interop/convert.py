@@ -100,8 +100,24 @@ def export_document(document: Document, fmt: str) -> tuple[str | None, list[Diag
     from fuzzyrules.errors import FuzzyRulesError
 
     notes: list[Diagnostic] = []
+    unnamed = _fll_unnamed(document) if fmt == "fll" else []
+    if unnamed:
+        return None, unnamed
     try:
         text = _writer(fmt)(document, diagnostics=notes)
     except FuzzyRulesError as e:
         return None, [*notes, *e.diagnostics]
     return text, notes
+
+
+def _fll_unnamed(document: Document) -> list[Diagnostic]:
+    """The terms of shapes that fuzzylite has no term for (the FLL writer names only the ones it knows)."""
+    from fuzzyrules.interop.fll import TERMS
+
+    named = {cls.model_fields["kind"].default for cls in TERMS.values()} | {"constant", "linear", "formula",
+                                                                            "discrete"}
+    return [error(f"cannot export to .fll: fuzzylite has no term for {t.shape.kind} (term '{t.name}' of "
+                  f"'{v.name}')", t.shape.span or t.span, f"fuzzylite has {', '.join(TERMS)}, Discrete, Constant, "
+                  "Linear and Function", code="export")
+            for c in document.controllers for v in (*c.inputs, *c.outputs) for t in v.terms
+            if t.shape.kind not in named]

@@ -12,6 +12,7 @@ from typing import Annotated, ClassVar, Literal, Union
 from pydantic import Field, field_validator
 
 from fuzzyrules.model.base import Node, Ref, invariant
+from fuzzyrules.shapes import problem
 
 
 def _require_order(kind: str, names: str, values: list[float]) -> None:
@@ -42,6 +43,13 @@ class _Shape(Node):
         bad = [f"{k}={v}" for k, v in self.params().items() if not math.isfinite(v)]
         if bad:
             raise ValueError(f"{self.kind} parameters must be finite numbers, got {', '.join(bad)}")
+
+    @invariant
+    def _shape_rules(self) -> None:
+        """The shape's own check of its parameters, where `fuzzyrules.shapes` states one."""
+        message = problem(self.kind, self.params())
+        if message is not None:
+            raise ValueError(message)
 
     def params(self) -> dict[str, float]:
         """The kernel parameters by name (no `kind`, no span)."""
@@ -262,6 +270,15 @@ class SemiEllipse(_Shape):
     end: float
 
 
+class Elliptic(_Shape):
+    """PyIT2FLS elliptic: mu(x) = height (1 - |(x - center) / width|^exponent)^(1 / exponent) on |x - center| <= width."""
+
+    kind: Literal["elliptic"] = "elliptic"
+    center: float
+    width: float
+    exponent: float
+
+
 class Discrete(_Shape):
     """Piecewise linear through the points (x, mu), x non-decreasing; the end values hold beyond the ends."""
 
@@ -334,7 +351,8 @@ class Formula(Node):
 
 Shape = Annotated[
     Union[Triangle, Trapezoid, Gaussian, Gaussian2, Bell, Sigmoid, ZShape, SShape, PiShape, Rectangle, Ramp, Spike,
-          Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Discrete, Constant, Linear,
+          Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Elliptic, Discrete, Constant,
+          Linear,
           Formula],
     Field(discriminator="kind"),
 ]
@@ -342,7 +360,7 @@ Shape = Annotated[
 MEMBERSHIP_SHAPES: dict[str, type] = {
     cls.model_fields["kind"].default: cls
     for cls in (Triangle, Trapezoid, Gaussian, Gaussian2, Bell, Sigmoid, ZShape, SShape, PiShape, Rectangle, Ramp,
-                Spike, Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Discrete)
+                Spike, Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Elliptic, Discrete)
 }
 """DSL name -> shape class, for the membership functions a user may call by name."""
 

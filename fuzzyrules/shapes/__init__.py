@@ -9,7 +9,8 @@ compiler (`compile/bank.py`, `compile/kernel.py`) have their own loops and are c
 
 Modules by family: `basic` (triangle, trapezoid, rectangle, constant), `gaussians` (gaussian, gaussian2,
 bell), `curves` (sigmoid, zshape, sshape, pishape, sigmoid_difference, sigmoid_product), `fuzzylite`
-(ramp, spike, cosine, concave, binary, arc, semi_ellipse, discrete); `base` holds what they share.
+(ramp, spike, cosine, concave, binary, arc, semi_ellipse, discrete), `pyit2fls` (elliptic); `base` holds
+what they share.
 
 Kernel conventions
     Every kernel is a pure function ``kernel(x, *params) -> ndarray``: ``x`` is array-like of any shape
@@ -69,11 +70,12 @@ from fuzzyrules.shapes.basic import constant, rectangle, trapezoid, triangle
 from fuzzyrules.shapes.curves import pishape, sigmoid, sigmoid_difference, sigmoid_product, sshape, zshape
 from fuzzyrules.shapes.fuzzylite import arc, binary, concave, cosine, discrete, ramp, semi_ellipse, spike
 from fuzzyrules.shapes.gaussians import bell, gaussian, gaussian2
+from fuzzyrules.shapes.pyit2fls import elliptic
 from fuzzyrules.shapes.registry import KERNELS, PARAMETERS, SHAPES, bind, peak, problem, support
 
 __all__ = [
     "EMPTY_SUPPORT", "KERNELS", "PARAMETERS", "SHAPES", "Shape", "arc", "bell", "bind", "binary", "concave",
-    "constant", "cosine", "discrete", "gaussian", "gaussian2", "peak", "pishape", "problem", "ramp",
+    "constant", "cosine", "discrete", "elliptic", "gaussian", "gaussian2", "peak", "pishape", "problem", "ramp",
     "rectangle", "semi_ellipse", "sigmoid", "sigmoid_difference", "sigmoid_product", "spike", "sshape",
     "support", "trapezoid", "triangle", "zshape",
 ]

@@ -11,10 +11,11 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
-from fuzzyrules.shapes import basic, curves, fuzzylite, gaussians
+from fuzzyrules.shapes import basic, curves, fuzzylite, gaussians, pyit2fls
 from fuzzyrules.shapes.base import EMPTY_SUPPORT, Shape
 
-SHAPES: dict[str, Shape] = {**basic.SHAPES, **gaussians.SHAPES, **curves.SHAPES, **fuzzylite.SHAPES}
+SHAPES: dict[str, Shape] = {**basic.SHAPES, **gaussians.SHAPES, **curves.SHAPES, **fuzzylite.SHAPES,
+                            **pyit2fls.SHAPES}
 
 #: Kernels by the model's ``kind`` names.
 KERNELS: dict[str, Callable[..., np.ndarray]] = {kind: s.kernel for kind, s in SHAPES.items()}

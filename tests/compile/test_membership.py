@@ -14,6 +14,7 @@ from hypothesis.extra import numpy as hnp
 from fuzzyrules import shapes as m
 from fuzzyrules.shapes import KERNELS, PARAMETERS, peak, support
 from tests.compile.test_fuzzylite_terms import TABLES as FUZZYLITE_TABLES
+from tests.shapes.test_pyit2fls import PYIT2FLS_TABLES
 
 inf, nan = math.inf, math.nan
 e = math.exp
@@ -353,8 +354,9 @@ def test_hand_values(kind, params, x, expected):
 
 
 def test_every_kind_has_a_table():
-    # fuzzylite's shapes have their tables in test_fuzzylite_terms.py
-    assert set(TABLES) | set(FUZZYLITE_TABLES) == set(KERNELS) and not set(TABLES) & set(FUZZYLITE_TABLES)
+    # fuzzylite's shapes have their tables in test_fuzzylite_terms.py, PyIT2FLS's in tests/shapes
+    tables = (set(TABLES), set(FUZZYLITE_TABLES), set(PYIT2FLS_TABLES))
+    assert set.union(*tables) == set(KERNELS) and sum(map(len, tables)) == len(KERNELS)
 
 
 @pytest.mark.parametrize("kind", list(TABLES))
@@ -516,7 +518,7 @@ def test_registry():
     assert list(KERNELS) == [  # by family: basic, gaussians, curves, fuzzylite
         "triangle", "trapezoid", "rectangle", "constant", "gaussian", "gaussian2", "bell",
         "sigmoid", "zshape", "sshape", "pishape", "sigmoid_difference", "sigmoid_product",
-        "ramp", "spike", "cosine", "concave", "binary", "arc", "semi_ellipse", "discrete",
+        "ramp", "spike", "cosine", "concave", "binary", "arc", "semi_ellipse", "discrete", "elliptic",
     ]  # fmt: skip
     assert PARAMETERS["triangle"] == ("a", "b", "c", "height")
     assert PARAMETERS["gaussian2"] == ("mean1", "sigma1", "mean2", "sigma2", "height")
