@@ -4,7 +4,8 @@ The generated code uses only <math.h>: no allocation, no mutable globals (consta
 tables), no recursion, and a fixed stack (the header states its arrays; `benchmarks/c_export.py` measures
 it). It does per point what the Python engine does per batch, the same IEEE operations in the same order
 (see `controller.py`), so double results agree with the engine to the last bits (exp and cos are the C
-library's, which may differ from numpy's in the last bit).
+library's, which may differ from numpy's in the last bit). It stands on the compiler (the evaluator's plan),
+the checks, `fuzzyrules.shapes` and `typereduce`.
 
 Entry points, P the prefix (default: the controller's or system's name):
 

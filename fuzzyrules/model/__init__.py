@@ -1,4 +1,9 @@
-"""The validated model of `.rules` files (pydantic v2, frozen, no numpy)."""
+"""The validated model of `.rules` files (pydantic v2, frozen): data, and what a term's footprint means.
+
+It offers the nodes (`Document`, `Controller`, `Term`, ...), each checking its own local invariants, and
+`footprint` (a term's T1 membership and IT2 lower/upper pair). It stands on `fuzzyrules.shapes` (the shapes'
+mathematics), `errors` and `suggest`; never on the checks or the compiler.
+"""
 
 from fuzzyrules.model.base import Node, Ref
 from fuzzyrules.model.controller import Controller, NoFireDefault, NoFireError, Settings

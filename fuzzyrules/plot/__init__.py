@@ -1,5 +1,6 @@
 """Figures of `.rules` controllers: membership functions (with IT2 footprints) and T1 / IT2 control surfaces.
 
+It stands on the compiler (surfaces), the model's footprints and the simulator's results (trajectories).
 Every function returns a `matplotlib.figure.Figure` built without pyplot: nothing is shown, printed or
 saved, and no backend is selected. `to_png` renders one to PNG bytes.
 

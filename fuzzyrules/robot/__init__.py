@@ -1,4 +1,6 @@
-"""Khepera II robot model: unicycle kinematics, obstacle worlds with ray casting, and the IR sensor ring."""
+"""Khepera II robot model: unicycle kinematics, obstacle worlds with ray casting, and the IR sensor ring.
+
+Stands on numpy and `_jit` (the ray casting and sensor kernels are jitted when numba is there)."""
 
 from fuzzyrules.robot.kinematics import (
     RobotParams, f, saturate_wheels, step_exact, unicycle_to_wheels, wheel_to_unicycle, wrap,
