@@ -4,7 +4,8 @@ The generated code uses only <math.h>: no allocation, no mutable globals (consta
 tables), no recursion, and a fixed stack (the header states its arrays; `benchmarks/c_export.py` measures
 it). It does per point what the Python engine does per batch, the same IEEE operations in the same order
 (see `controller.py`), so double results agree with the engine to the last bits (exp and cos are the C
-library's, which may differ from numpy's in the last bit).
+library's, which may differ from numpy's in the last bit). It stands on the compiler (the evaluator's plan),
+the checks, `fuzzyrules.shapes` and `typereduce`.
 
 Entry points, P the prefix (default: the controller's or system's name):
 
@@ -23,6 +24,7 @@ import hashlib
 import math
 import re
 
+from fuzzyrules.checks import errors
 from fuzzyrules.compile import _pick
 from fuzzyrules.errors import CompileError, error
 from fuzzyrules.export_c import controller as ctl
@@ -62,8 +64,9 @@ def generate(document, name: str | None = None, *, prefix: str | None = None, ki
         raise CompileError([error(f"unknown type reducer '{reducer}' (known: {', '.join(REDUCERS)})")])
     if kind not in ("t1", "it2"):
         raise CompileError([error(f"unknown controller type '{kind}' (known: t1, it2)")])
-    if document.errors():
-        raise CompileError(list(document.errors()), document.sources())
+    problems = errors(document)
+    if problems:
+        raise CompileError(list(problems), document.sources())
     target = _pick(document, name)
     p = ident(prefix or target.name)
     if not re.fullmatch(r"[A-Za-z_]\w*", p):

@@ -9,6 +9,7 @@ its reader split by section of the format, and `writer`; what the formats share 
 `common` (identifiers, renaming, name tables, numbers, model nodes), `reading` (the reader's text, spans
 and diagnostics, guarded reading), `writing` (the controller to write, refusals, notes, linear factors,
 parentheses). `tables` and `emit` turn an imported model into `.rules` text. The package stands on the
-model (`fuzzyrules.model`), `errors` and `suggest`; `convert` also on the loader (to check the emitted
-text). Nothing below the CLI imports it.
+model (`fuzzyrules.model`), `errors` and `suggest`; the FLL reader on the checks (an import is checked
+like any `.rules` file); `convert` also on the loader (to check the emitted text). Nothing below the
+CLI imports it.
 """
