@@ -365,7 +365,9 @@ def _too_deep(text: str) -> tuple[int, int]:
     return 1, 1
 
 
-def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]:
+def _diagnostics(exc: ValidationError, text: str, path: str, readme: str = "Scenario files",
+                 code: str = "scenario") -> list[Diagnostic]:
+    """Every validation problem located at its key path (the study spec reuses this with its README section)."""
     out = []
     for problem in exc.errors():
         loc = tuple(k for k in problem["loc"] if not isinstance(k, str) or (_KEY.fullmatch(k) and k not in _KINDS))
@@ -375,30 +377,35 @@ def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]
             message = "unknown key"
         got = problem.get("input")
         shown = "" if problem["type"] in ("missing", "extra_forbidden") or isinstance(got, dict) else f", got {got!r}"
-        hint = "see README, 'Scenario files', for every key" if problem["type"] == "extra_forbidden" else None
-        out.append(error(f"{key}: {message}{shown}", _where(text, path, loc), hint, "scenario"))
+        hint = f"see README, '{readme}', for every key" if problem["type"] == "extra_forbidden" else None
+        out.append(error(f"{key}: {message}{shown}", _where(text, path, loc), hint, code))
     return out
 
 
-def loads_scenario(text: str, path: str = "<scenario>") -> Scenario:
-    """Parse and validate scenario TOML; raises `ScenarioError` with every problem located."""
+def parse_toml(text: str, path: str, failure: type[FuzzyRulesError] = ScenarioError) -> dict:
+    """TOML text as a dict; raises `failure` with the problem located (line and column)."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except RecursionError:
-        raise ScenarioError([error(f"not valid TOML: arrays or inline tables nested more than {MAX_NESTING} deep",
-                                   Span.point(path, *_too_deep(text)), code="toml")], {path: text}) from None
+        raise failure([error(f"not valid TOML: arrays or inline tables nested more than {MAX_NESTING} deep",
+                             Span.point(path, *_too_deep(text)), code="toml")], {path: text}) from None
     except ValueError as e:  # not a TOMLDecodeError: an integer of more than 4300 digits (int's own limit)
         m = re.search(r"\d{4300,}", text)
         line = text.count("\n", 0, m.start()) + 1 if m else 1
         column = m.start() - text.rfind("\n", 0, m.start()) if m else 1
-        raise ScenarioError([error(f"not valid TOML: {e}".split(";")[0], Span.point(path, line, column),
-                                   code="toml")], {path: text}) from None
+        raise failure([error(f"not valid TOML: {e}".split(";")[0], Span.point(path, line, column),
+                             code="toml")], {path: text}) from None
     except tomllib.TOMLDecodeError as e:
         m = re.search(r"at line (\d+), column (\d+)", str(e))
         lines = text.rstrip().split("\n")
         span = Span.point(path, int(m[1]), int(m[2])) if m else Span.point(path, len(lines), len(lines[-1]) + 1)
-        raise ScenarioError([error(f"not valid TOML: {re.split(r' [(]at ', str(e))[0]}", span, code="toml")],
-                            {path: text}) from None
+        raise failure([error(f"not valid TOML: {re.split(r' [(]at ', str(e))[0]}", span, code="toml")],
+                      {path: text}) from None
+
+
+def loads_scenario(text: str, path: str = "<scenario>") -> Scenario:
+    """Parse and validate scenario TOML; raises `ScenarioError` with every problem located."""
+    data = parse_toml(text, path)
     data.setdefault("name", Path(path).stem)
     try:
         scenario = Scenario.model_validate({**data, "source": path})
