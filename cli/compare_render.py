@@ -11,7 +11,7 @@ from fuzzyrules_cli.files import write_files
 from rich.console import Console
 from rich.table import Table
 
-from fuzzyrules.sim.compare import COMPARED, Report
+from fuzzyrules.study.compare import COMPARED, Report
 
 LABELS = {"path_total": "total path [mm]", "path_reactive": "reactive path [mm]",
           "path_deliberative": "deliberative path [mm]", "time_to_capture": "capture time [s]",

@@ -239,7 +239,7 @@ def register(app: typer.Typer) -> None:
         """
         from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-        from fuzzyrules.sim.compare import compare, conditions
+        from fuzzyrules.study.compare import compare, conditions
 
         console = _console()
         sweeps = conditions(_floats(noise, "--noise"), _floats(target_noise, "--target-noise"),

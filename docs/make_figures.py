@@ -16,7 +16,7 @@ from pathlib import Path
 import fuzzyrules
 from fuzzyrules.plot import membership_figure, surface_figure
 from fuzzyrules.plot.trajectory import comparison_figure
-from fuzzyrules.sim.compare import COMPARED, compare, conditions
+from fuzzyrules.study.compare import COMPARED, compare, conditions
 from fuzzyrules.sim.loop import Options, simulate
 from fuzzyrules.sim.scenario import load_scenario
 
