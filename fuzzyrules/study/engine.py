@@ -15,7 +15,7 @@ from pathlib import Path
 
 from fuzzyrules.errors import error
 from fuzzyrules.study import manifest as manifests
-from fuzzyrules.study.plan import CHUNK_SIZE, Plan, make_plan
+from fuzzyrules.study.plan import Plan, make_plan
 from fuzzyrules.study.runs import run_chunk
 from fuzzyrules.study.spec import Spec
 from fuzzyrules.study.store import FolderStore, MemoryStore, StudyError, write_atomic
@@ -89,14 +89,15 @@ def _sha(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
-def sweep(spec: Spec, text: str, out: Path, executor, *, chunk_size: int = CHUNK_SIZE, force: bool = False,
-          fail_fast: bool = False, progress: Callable[[int, int], None] | None = None) -> Outcome:
-    """The whole study into `out`: chunks under out/chunks/, then runs.parquet, summary.csv, differences.png,
-    noise.png and manifest.json, each written atomically. Resumes what `out` holds of the same study."""
+def sweep(plan: Plan, text: str, out: Path, executor, *, force: bool = False, fail_fast: bool = False,
+          progress: Callable[[int, int], None] | None = None) -> Outcome:
+    """The whole study (`make_plan`) into `out`: chunks under out/chunks/, then runs.parquet, summary.csv,
+    differences.png, noise.png and manifest.json, each written atomically. Resumes what `out` holds of the
+    same study."""
     from fuzzyrules.study import figures
     from fuzzyrules.study.summary import summarise, to_csv
 
-    plan = make_plan(spec, text, chunk_size)
+    spec = plan.spec
     store = FolderStore(out)
     outcome = execute(plan, store, executor, force=force, fail_fast=fail_fast, progress=progress)
     keys = [c.key for c in plan.chunks]

@@ -177,8 +177,16 @@ def make_plan(spec: Spec, text: str = "", chunk_size: int = CHUNK_SIZE) -> Plan:
     seeds = range(spec.seeds.first, spec.seeds.first + spec.seeds.count)
     sources = _sources(spec)
     variants = [_setup(spec, name, k, v) for k, (name, v) in enumerate(spec.variants.items())]
-    firsts = [_first(s, seeds) for s in sources]
-    problems = []
+    problems, firsts = [], []
+    for k, source in enumerate(sources):
+        try:
+            firsts.append(_first(source, seeds))
+        except (ValueError, RuntimeError) as e:  # a generator refusing its base (e.g. t_max too short)
+            block = k - (len(sources) - len(spec.scenarios.random))
+            problems.append(error(f"scenarios.random[{block}]: {e}", _where(text, spec.source, ("scenarios", "random")),
+                                  code="spec"))
+    if problems:
+        raise SpecError(problems, {spec.source: text})
     groups: list[dict[str, list[int]]] = []  # per variant: batch key -> source indices
     for v in variants:
         by_key: dict[str, list[int]] = {}
