@@ -195,8 +195,9 @@ def make_plan(spec: Spec, text: str = "", chunk_size: int = CHUNK_SIZE) -> Plan:
                 by_key.setdefault(_shared_key(apply(first, v)), []).append(k)
             except ValidationError as e:
                 detail = "; ".join(str(p["msg"]).removeprefix("Value error, ") for p in e.errors())
+                part = tuple(str(x) for x in e.errors()[0]["loc"][:1])  # control, sliding_mode
                 problems.append(error(f"variants.{v.name}: with scenario {first.name!r}: {detail}",
-                                      _where(text, spec.source, ("variants", v.name)), code="spec"))
+                                      _where(text, spec.source, ("variants", v.name, *part)), code="spec"))
         groups.append(by_key)
     if problems:
         raise SpecError(problems, {spec.source: text})
