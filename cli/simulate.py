@@ -246,7 +246,7 @@ def register(app: typer.Typer) -> None:
                             _floats(wheel_slip, "--wheel-slip"), _floats(fou_scale, "--fou-scale"))
         try:
             loaded = [name if name == "random" else load(name) for name in scenarios]
-            with Progress(TextColumn("[bold]comparing"), BarColumn(), TextColumn("{task.completed}/{task.total} batches"),
+            with Progress(TextColumn("[bold]comparing"), BarColumn(), TextColumn("{task.completed}/{task.total} runs"),
                           TimeRemainingColumn(), console=console, transient=True) as bar:
                 task = bar.add_task("compare", total=None)
                 ready("running")
