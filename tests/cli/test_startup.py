@@ -20,7 +20,8 @@ from fuzzyrules_cli.main import app
 from ..conftest import ROOT
 
 HEAVY = ("numba", "matplotlib", "scipy", "fuzzyrules.compile.controller", "fuzzyrules.sim.loop",
-         "fuzzyrules.sim.scenario", "fuzzyrules.interop", "fuzzyrules.export_c", "fuzzyrules.plot")
+         "fuzzyrules.sim.scenario", "fuzzyrules.interop", "fuzzyrules.export_c", "fuzzyrules.plot",
+         "dask", "distributed", "pyarrow", "fuzzyrules.study")
 MODEL = ("numpy", "pydantic", "lark", "fuzzyrules.model", "fuzzyrules.dsl")
 runner = CliRunner()
 
