@@ -36,3 +36,23 @@ def test_a_bad_spec_is_located_and_exits_1(tmp_path):
     assert result.exit_code == 1
     assert f"{spec}:13:1: error: variants.it2.type: Input should be 't1' or 'it2'" in result.output
     assert not (tmp_path / "out").exists()
+
+
+def test_interrupted_sweep_resumes_to_the_files_of_an_undisturbed_run(tmp_path):
+    from tests.cli.test_interrupt import interrupt
+
+    from .helpers import outputs
+
+    spec = write_study(tmp_path, SPEC.replace("count = 2", "count = 1"))
+    args = ["sweep", str(spec), "--in-process", "--chunk-size", "1"]
+    # Ctrl-C once the third chunk's file is written (the command says 'runs 3' after storing it)
+    stopped = interrupt([*args, "--out", str(tmp_path / "out")], "runs 3", cwd=tmp_path)
+    assert stopped.returncode == 130, stopped.stderr
+    kept = sorted(p.name for p in (tmp_path / "out" / "chunks").glob("*.parquet"))
+    assert 3 <= len(kept) < 8 and not (tmp_path / "out" / "runs.parquet").exists()
+    assert not [p for p in (tmp_path / "out").rglob("*.tmp")]  # no half-written chunk
+    resumed = run(*args, "--out", str(tmp_path / "out"))
+    assert resumed.exit_code == 0 and f"({len(kept)} of 8 chunks were done before)" in resumed.output
+    calm = run(*args, "--out", str(tmp_path / "calm"))
+    assert calm.exit_code == 0
+    assert outputs(tmp_path / "out") == outputs(tmp_path / "calm")
