@@ -239,14 +239,14 @@ def register(app: typer.Typer) -> None:
         """
         from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-        from fuzzyrules.sim.compare import compare, conditions
+        from fuzzyrules.study.compare import compare, conditions
 
         console = _console()
         sweeps = conditions(_floats(noise, "--noise"), _floats(target_noise, "--target-noise"),
                             _floats(wheel_slip, "--wheel-slip"), _floats(fou_scale, "--fou-scale"))
         try:
             loaded = [name if name == "random" else load(name) for name in scenarios]
-            with Progress(TextColumn("[bold]comparing"), BarColumn(), TextColumn("{task.completed}/{task.total} batches"),
+            with Progress(TextColumn("[bold]comparing"), BarColumn(), TextColumn("{task.completed}/{task.total} runs"),
                           TimeRemainingColumn(), console=console, transient=True) as bar:
                 task = bar.add_task("compare", total=None)
                 ready("running")
