@@ -1,0 +1,227 @@
+"""Tune specs: TOML validated by pydantic; every problem located by key path and line, as scenario files are.
+
+Relative paths (the `.rules` file, CSVs, scenario files) are relative to the spec; a scenario may also name a
+shipped one (`fig13`). README ("fuzzy tune") documents every key.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import tomllib
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error
+from fuzzyrules.sim.scenario import Finite, NonNegative, Positive, _where
+
+Count = Annotated[int, Field(ge=1, le=1_000_000)]
+SECTIONS = ("centres", "widths", "fous", "param")
+"""The arrays of tables that name free parameters."""
+
+
+class TuneSpecError(FuzzyRulesError):
+    """A tune spec is missing, not TOML, or not a valid spec."""
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class _Select(_Section):
+    controller: str | None = None  # default: the spec's
+    variables: Annotated[list[str], Field(min_length=1)]
+    terms: list[str] | None = None  # default: every term
+
+
+class CentresEntry(_Select):
+    """The locations of the terms of `variables`, ordered by positive increments."""
+
+    mirror: Finite | None = None
+
+
+class WidthsEntry(_Select):
+    """The widths (sigmas, ...) of the terms of `variables`, as factors of the start in `bounds`."""
+
+    bounds: tuple[Positive, Positive] = (0.5, 2.0)
+    tie: bool = False
+
+
+class FousEntry(_Select):
+    """The footprints of the terms of `variables`, by non-negative spreads up to `max`."""
+
+    max: Positive | None = None
+    symmetric: bool | None = None  # default: as they start
+    tie: bool = False
+
+
+class ParamEntry(_Section):
+    """One number by its path `controller.variable.term.parameter` (or `variable.term.parameter`)."""
+
+    path: str
+    bounds: tuple[Finite, Finite]
+
+
+class Data(_Section):
+    """Data fitting: CSV files with a header naming the inputs and the target outputs."""
+
+    csv: str
+    heldout: str | None = None
+    metric: Literal["rmse", "mae"] = "rmse"
+
+
+class Seeds(_Section):
+    count: Count = 8
+    first: Annotated[int, Field(ge=0, le=2**63)] = 0
+
+
+class Cost(_Section):
+    """Cost of one run; the mean over runs is the objective.
+
+    cost = capture_time t_c + path L + collision [collided] + no_capture [not caught] + clearance
+    max(0, clearance_floor - min clearance), t_c the time to capture (t_max when not caught) [s],
+    L the path driven [mm].
+    """
+
+    capture_time: NonNegative = 1.0  # per s
+    path: NonNegative = 0.0  # per mm
+    collision: NonNegative = 1000.0  # a hard penalty per collided run
+    no_capture: NonNegative = 100.0  # per run that never caught the target
+    clearance_floor: NonNegative = 0.0  # mm
+    clearance: NonNegative = 10.0  # per mm below the floor
+
+
+class ClosedLoop(_Section):
+    """Closed loop: the tuned file drives the robot (as its attraction controller or avoidance system)."""
+
+    role: Literal["attraction", "avoidance"] = "attraction"
+    scenarios: Annotated[list[str], Field(min_length=1)]
+    seeds: Seeds = Seeds()
+    heldout_scenarios: list[str] | None = None  # default: the training scenarios
+    heldout_seeds: Seeds = Seeds(count=8, first=1_000_000)
+    t_max: Positive | None = None  # s: shortens every scenario
+    preset: Literal["robust", "paper"] = "robust"
+    sensor_noise: NonNegative | None = None
+    target_noise: NonNegative | None = None
+    wheel_slip: NonNegative | None = None
+    cost: Cost = Cost()
+
+
+class Optimiser(_Section):
+    method: Literal["cmaes", "optuna"] = "cmaes"
+    budget: Annotated[int, Field(ge=1, le=10_000_000)] = 200  # evaluations
+    population: Annotated[int, Field(ge=2, le=10_000)] | None = None  # default: CMA-ES's 4 + 3 ln n
+    sigma0: Annotated[float, Field(gt=0, le=1)] = 0.2
+    seed: Annotated[int, Field(ge=0, le=2**31 - 1)] = 0
+
+
+class TuneSpec(_Section):
+    """One tuning problem."""
+
+    rules: str
+    controller: str
+    kind: Literal["t1", "it2"] = "t1"
+    centres: list[CentresEntry] = []
+    widths: list[WidthsEntry] = []
+    fous: list[FousEntry] = []
+    param: list[ParamEntry] = []
+    data: Data | None = None
+    closed_loop: ClosedLoop | None = None
+    optimiser: Optimiser = Optimiser()
+    source: str = Field(default="<spec>", exclude=True)
+
+    @model_validator(mode="after")
+    def _one_objective(self):
+        if (self.data is None) == (self.closed_loop is None):
+            raise ValueError("give one objective: a [data] table or a [closed_loop] table")
+        if not any(getattr(self, s) for s in SECTIONS):
+            raise ValueError("nothing to tune: add [[centres]], [[widths]], [[fous]] or [[param]] entries")
+        return self
+
+    def resolve(self, given: str) -> Path:
+        """A path relative to the spec file."""
+        return (Path(self.source).parent / given).resolve()
+
+    def digest(self, rules_text: str) -> str:
+        """What a checkpoint must match to be resumed: the spec but its budget, and the rules file's text."""
+        data = self.model_dump(mode="json")
+        data["optimiser"].pop("budget")
+        blob = json.dumps(data, sort_keys=True) + "\0" + rules_text
+        return hashlib.sha256(blob.encode()).hexdigest()
+
+
+# ---------------------------------------------------------------- locating
+
+
+def where(text: str, path: str, loc: tuple) -> Span:
+    """The line of a key path; `("centres", 1, "mirror")` is looked for in the second `[[centres]]` table."""
+    keys = list(loc)
+    if len(keys) >= 2 and isinstance(keys[0], str) and isinstance(keys[1], int):
+        header = re.compile(r"^\s*\[\[\s*" + re.escape(keys[0]) + r"\s*\]\]")
+        lines = text.split("\n")
+        starts = [i for i, line in enumerate(lines) if header.match(line)]
+        if keys[1] < len(starts):
+            first = starts[keys[1]]
+            rest = [k for k in keys[2:] if isinstance(k, str)]
+            key = re.compile(r"^\s*" + re.escape(rest[0]) + r"\s*=") if rest else None
+            for i in range(first + 1, len(lines)):
+                if lines[i].lstrip().startswith("["):
+                    break
+                if key is not None and key.match(lines[i]):
+                    column = len(lines[i]) - len(lines[i].lstrip()) + 1
+                    return Span(path, i + 1, column, i + 1, column + len(rest[0]))
+            return Span(path, first + 1, 1, first + 1, len(lines[first]) + 1)
+    return _where(text, path, tuple(k for k in keys if isinstance(k, str)))
+
+
+def located(text: str, path: str, loc: tuple, message: str, hint: str | None = None) -> Diagnostic:
+    """An error at the key path `loc`, its message prefixed by the path."""
+    key = ".".join(str(k) for k in loc) or "(top level)"
+    return error(f"{key}: {message}", where(text, path, loc), hint, "tune-spec")
+
+
+def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]:
+    out = []
+    for problem in exc.errors():
+        loc = tuple(problem["loc"])
+        message = str(problem["msg"]).removeprefix("Value error, ")
+        if problem["type"] == "extra_forbidden":
+            message = "unknown key"
+        got = problem.get("input")
+        shown = "" if problem["type"] in ("missing", "extra_forbidden") or isinstance(got, dict) else f", got {got!r}"
+        hint = "see README, 'fuzzy tune', for every key" if problem["type"] == "extra_forbidden" else None
+        out.append(located(text, path, loc, f"{message}{shown}", hint))
+    return out
+
+
+def loads_spec(text: str, path: str = "<spec>") -> TuneSpec:
+    """Parse and validate a tune spec; raises `TuneSpecError` with every problem located."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        m = re.search(r"at line (\d+), column (\d+)", str(e))
+        span = Span.point(path, int(m[1]), int(m[2])) if m else Span.point(path, 1, 1)
+        raise TuneSpecError([error(f"not valid TOML: {re.split(r' [(]at ', str(e))[0]}", span, code="toml")],
+                            {path: text}) from None
+    except (ValueError, RecursionError) as e:
+        raise TuneSpecError([error(f"not valid TOML: {e}", Span.point(path, 1, 1), code="toml")],
+                            {path: text}) from None
+    try:
+        return TuneSpec.model_validate({**data, "source": path})
+    except ValidationError as e:
+        raise TuneSpecError(_diagnostics(e, text, path), {path: text}) from None
+
+
+def load_spec(path: str | Path) -> tuple[TuneSpec, str]:
+    """Read and validate a spec file: (spec, its text)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise TuneSpecError([error(f"no such tune spec: {p}", code="io")]) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise TuneSpecError([error(f"cannot read {p}: {e}", code="io")]) from None
+    return loads_spec(text, str(p)), text
