@@ -19,6 +19,7 @@ import typer
 from fuzzyrules_cli import fmt as fmt_command
 from fuzzyrules_cli import interop as interop_command
 from fuzzyrules_cli import plot, shipped, simulate
+from fuzzyrules_cli import tune as tune_command
 from fuzzyrules_cli.files import INTERRUPTS, Interrupted, ignore_swallowed_interrupts, raise_interrupted
 from fuzzyrules_cli.options import Format, Kind, Reducer
 
@@ -260,6 +261,7 @@ plot.register(app)
 simulate.register(app)
 fmt_command.register(app)
 interop_command.register(app)
+tune_command.register(app)
 
 
 def main() -> None:

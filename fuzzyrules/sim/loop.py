@@ -9,7 +9,7 @@ collisions at every step. One robot is a batch of one; a robot's noise depends o
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -91,8 +91,10 @@ def _avoidance_path(s: Scenario, preset: str):
     return path.with_name(robust.RULES) if preset == "robust" and s.rules.avoidance is None else path
 
 
-def _evaluators(scenarios: Sequence[Scenario], options: Options):
-    """Compiled controllers, one per distinct rules file, and the robots using each."""
+def _evaluators(scenarios: Sequence[Scenario], options: Options, documents: Mapping | None = None):
+    """Compiled controllers, one per distinct rules file, and the robots using each; a file in `documents`
+    (path -> its loaded `Document`) is not read again."""
+    documents = documents or {}
     groups: dict[tuple, list[int]] = {}
     for i, s in enumerate(scenarios):
         key = (s.rules_path("attraction"), s.rules.attraction_controller, _avoidance_path(s, options.preset),
@@ -101,14 +103,16 @@ def _evaluators(scenarios: Sequence[Scenario], options: Options):
     out = []
     for (att_path, att_name, avo_path, avo_name), robots in groups.items():
         compile_options = dict(kind=options.kind, fou_scale=options.fou_scale, reducer=options.reducer)
-        attraction = fuzzyrules.compile(fuzzyrules.load(att_path), att_name, **compile_options)
-        avoidance = fuzzyrules.compile(fuzzyrules.load(avo_path), avo_name, **compile_options)
+        attraction = fuzzyrules.compile(documents.get(str(att_path)) or fuzzyrules.load(att_path), att_name,
+                                        **compile_options)
+        avoidance = fuzzyrules.compile(documents.get(str(avo_path)) or fuzzyrules.load(avo_path), avo_name,
+                                       **compile_options)
         out.append((attraction, avoidance, np.array(robots)))
     return out
 
 
 def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Options = Options(),
-             progress: Callable[[float, float], None] | None = None) -> SimResult:
+             progress: Callable[[float, float], None] | None = None, documents: Mapping | None = None) -> SimResult:
     """Simulate robot i in `scenarios[i]` with noise seed `seeds[i]`, all in lockstep.
 
     Args:
@@ -116,6 +120,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
         seeds: N seeds (same seed, same noise: bit-identical results, whatever the rest of the batch).
         options: controller type, fou_scale and uncertainty overrides.
         progress: called with (t, t_max) after every controller period.
+        documents: rules files already loaded (path -> `Document`), e.g. a tune's candidates.
 
     Returns:
         The logged signals and the metrics of every robot.
@@ -146,7 +151,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
     specs = [target_spec(s.target) for s in scenarios]
     targets = Targets.from_specs(specs)
     finals = np.array([final_point(spec) for spec in specs])
-    controllers = _evaluators(scenarios, options)
+    controllers = _evaluators(scenarios, options, documents)
 
     pose = np.array([[*s.robot.start, s.robot.heading] for s in scenarios], dtype=float)
     mode = np.full(n, ATTRACT)

@@ -4,12 +4,13 @@ map from coordinates to candidate texts (`rewrite`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from fuzzyrules.errors import Diagnostic, ModelError
 from fuzzyrules.tune import params
-from fuzzyrules.tune.rewrite import quantise, rewrite
+from fuzzyrules.tune.rewrite import is_formatted, quantise, rewrite
 from fuzzyrules.tune.sites import Site, find_sites
 from fuzzyrules.tune.spec import SECTIONS, TuneSpec, TuneSpecError, located
 
@@ -55,18 +56,23 @@ class Problem:
         the tuned file writes it (`quantise`)."""
         z = np.asarray(z, dtype=float)
         out: dict[int, float] = {}
-        at = 0
         order = sorted(range(len(self.blocks)), key=lambda k: isinstance(self.blocks[k], params.Footprints))
         offsets = np.cumsum([0] + [b.size for b in self.blocks])
         for k in order:
             block = self.blocks[k]
             block.apply(z[offsets[k]:offsets[k + 1]], out, self.sites)
-            at += block.size
         return {i: (self.sites[i].value if _same(self.sites[i], v) else quantise(v)) for i, v in out.items()}
 
-    def render(self, values: dict[int, float], header: str | None = None) -> str:
-        """The file with these values."""
-        return rewrite(self.text, self.sites, values, path=self.path, header=header)
+    @cached_property
+    def formatted(self) -> bool:
+        """Whether the input file is in `fuzzy fmt`'s layout (the tuned file then is too)."""
+        return is_formatted(self.text, self.path)
+
+    def render(self, values: dict[int, float], header: str | None = None, *, final: bool = False) -> str:
+        """The file with these values; `final`: in the input's layout (candidates skip the formatter, which
+        changes whitespace only)."""
+        return rewrite(self.text, self.sites, values, path=self.path, header=header,
+                       layout=final and self.formatted)
 
     def parameters(self, values: dict[int, float]) -> dict[str, float]:
         """Path -> value of every tuned site."""

@@ -37,12 +37,21 @@ def unchanged(site: Site, value: float) -> bool:
     return abs(value - site.value) <= 1e-12 * max(1.0, abs(site.value))
 
 
-def rewrite(text: str, sites: list[Site], values: Mapping[int, float], *, path: str = "<text>",
-            header: str | None = None) -> str:
-    """`text` with each site `i` in `values` written as `number(values[i])`, and `header` (comment lines,
-    without their `# `) above the first line; formatted again when `text` was formatted."""
+def is_formatted(text: str, path: str = "<text>") -> bool:
+    """True when `text` is in `fuzzy fmt`'s layout."""
     from fuzzyrules.dsl.format import format_text
 
+    try:
+        return format_text(text, path) == text
+    except Exception:  # noqa: BLE001 - a file the formatter cannot read stays as written
+        return False
+
+
+def rewrite(text: str, sites: list[Site], values: Mapping[int, float], *, path: str = "<text>",
+            header: str | None = None, layout: bool = False) -> str:
+    """`text` with each site `i` in `values` written as `number(values[i])`, and `header` (comment lines,
+    without their `# `) above the first line; put back into `fuzzy fmt`'s layout when `layout` (the caller
+    says whether `text` was in it: formatting changes whitespace only, so candidates skip it)."""
     edits = sorted((sites[i].start, sites[i].end, number(v)) for i, v in values.items()
                    if not unchanged(sites[i], v))
     out, at = [], 0
@@ -55,8 +64,8 @@ def rewrite(text: str, sites: list[Site], values: Mapping[int, float], *, path: 
     result = "".join(out)
     if header:
         result = "".join(f"# {line}".rstrip() + "\n" for line in header.split("\n")) + result
-    try:
-        was_formatted = format_text(text, path) == text
-    except Exception:  # noqa: BLE001 - a file the formatter cannot read stays as written
-        was_formatted = False
-    return format_text(result, path) if was_formatted else result
+    if not layout:
+        return result
+    from fuzzyrules.dsl.format import format_text
+
+    return format_text(result, path)

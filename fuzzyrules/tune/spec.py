@@ -81,13 +81,14 @@ class Seeds(_Section):
 class Cost(_Section):
     """Cost of one run; the mean over runs is the objective.
 
-    cost = capture_time t_c + path L + collision [collided] + no_capture [not caught] + clearance
-    max(0, clearance_floor - min clearance), t_c the time to capture (t_max when not caught) [s],
-    L the path driven [mm].
+    cost = capture_time t_c + path L + final_distance d_end + collision [collided] + no_capture [not caught]
+    + clearance max(0, clearance_floor - min clearance), t_c the time to capture (t_max when not caught)
+    [s], L the path driven [mm], d_end the robot's distance to the target at the end [mm].
     """
 
     capture_time: NonNegative = 1.0  # per s
     path: NonNegative = 0.0  # per mm
+    final_distance: NonNegative = 0.0  # per mm
     collision: NonNegative = 1000.0  # a hard penalty per collided run
     no_capture: NonNegative = 100.0  # per run that never caught the target
     clearance_floor: NonNegative = 0.0  # mm
