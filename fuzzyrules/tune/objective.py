@@ -1,7 +1,7 @@
 """Objectives: a candidate file -> a cost; lower is better.
 
-A candidate is the tuned text and its model, built and checked by `fuzzyrules.loads`: one that fails the
-checks is never evaluated, it costs `PENALTY` (CMA-ES ranks candidates, so any cost above every real one
+A candidate is the tuned text and its model, built and checked by `fuzzyrules.read_text`: one that fails
+the checks (`--strict` ones when the start file passes them) is never evaluated, it costs `PENALTY` (CMA-ES ranks candidates, so any cost above every real one
 would do). The costs of the valid ones come from an `Evaluator`, which sees a whole generation at once:
 
 - `DataFit`: a CSV of inputs and target outputs; the cost is the mean over the output columns of the RMSE
@@ -48,15 +48,16 @@ class Evaluator(Protocol):
     def summary(self, candidate: Candidate) -> dict: ...
 
 
-def candidate(problem: Problem, values: dict[int, float], header: str | None = None) -> Candidate | None:
-    """The candidate of these values, None if its file fails the library's checks."""
+def candidate(problem: Problem, values: dict[int, float]) -> Candidate | None:
+    """The candidate of these values, None if its file fails the library's checks: `fuzzy check --strict`
+    (warnings too: uncovered inputs, inputs where only upper MFs fire) when the start file passes it."""
     import fuzzyrules
 
-    text = problem.render(values, header)
-    try:
-        return Candidate(text, fuzzyrules.loads(text, problem.path))
-    except FuzzyRulesError:
+    text = problem.render(values)
+    loaded = fuzzyrules.read_text(text, problem.path)
+    if not loaded.ok or (problem.strict and loaded.diagnostics):
         return None
+    return Candidate(text, loaded.document)
 
 
 # ---------------------------------------------------------------- data fitting

@@ -26,6 +26,8 @@ class Problem:
     document: object
     sites: list[Site]
     blocks: list[params.Block]
+    strict: bool = True
+    """Candidates must pass `fuzzy check --strict` (the start file does): warnings reject them too."""
 
     @property
     def size(self) -> int:
@@ -153,7 +155,8 @@ def build(spec: TuneSpec, spec_text: str) -> Problem:
             blocks.append(block)
     if problems:
         raise TuneSpecError(problems, {spec.source: spec_text})
-    return Problem(str(path), text, document, sites, blocks)
+    strict = not any(d.severity == "warning" for d in loaded.diagnostics)
+    return Problem(str(path), text, document, sites, blocks, strict)
 
 
 def _block(spec, document, sites, by_path, section, k, entry) -> params.Block:

@@ -201,6 +201,10 @@ def find_sites(text: str, document) -> list[Site]:
     sites = []
     for controller, names, term, param, shape, fou, start, end in _raw(text):
         value, universe = _value(document, controller, names[0], term, param)
+        try:  # a plain number is its own value (a spread read back from [c - d, c + d] may be off in the last bit)
+            value = float(text[start:end])
+        except ValueError:  # an expression (`pi/2`): as the model evaluated it
+            pass
         paths = tuple(f"{controller}.{v}.{term}.{param}" for v in names)
         sites.append(Site(paths, controller, names, term, param, shape, fou, universe, start, end,
                           text[start:end], float(value)))

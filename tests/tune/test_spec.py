@@ -1,0 +1,112 @@
+"""Invalid tune specs: every problem reported at once, each at its key's line."""
+
+from __future__ import annotations
+
+import pytest
+
+from fuzzyrules.tune.problem import build
+from fuzzyrules.tune.spec import TuneSpecError, loads_spec
+from tests.conftest import CASES_DIR, RULES_DIR
+
+
+def _errors(text: str, path: str) -> list[tuple[int, str]]:
+    with pytest.raises(TuneSpecError) as e:
+        spec = loads_spec(text, path)
+        build(spec, text)
+    return [(d.span.line, d.message) for d in e.value.diagnostics]
+
+
+def test_schema_errors_are_located_by_key_path_and_line(tmp_path):
+    text = f"""\
+rules = "{CASES_DIR / 'tipper.rules'}"
+controller = "tipper"
+
+[[centres]]
+variables = ["tip"]
+
+[[centres]]
+variables = ["service"]
+mirorr = 5.0
+
+[data]
+csv = "x.csv"
+metric = "r2"
+
+[optimiser]
+sigma0 = 3
+"""
+    got = _errors(text, str(tmp_path / "spec.toml"))
+    assert got == [
+        (9, "centres.1.mirorr: unknown key"),
+        (13, "data.metric: Input should be 'rmse' or 'mae', got 'r2'"),
+        (16, "optimiser.sigma0: Input should be less than or equal to 1, got 3"),
+    ]
+
+
+def test_realisation_errors_are_located_all_at_once(tmp_path):
+    text = f"""\
+rules = "{RULES_DIR / 'attraction.rules'}"
+controller = "attraction"
+
+[[centres]]
+variables = ["d", "dd"]
+
+[[centres]]
+variables = ["d"]
+mirror = 300.0
+
+[[widths]]
+variables = ["phi"]
+bounds = [0.5, 0.9]
+
+[[param]]
+path = "phi.Z.sigma"
+bounds = [0.3, 0.5]
+
+[[fous]]
+variables = ["VR"]
+tie = true
+
+[[param]]
+path = "VL.S.value"
+bounds = [0, 50]
+
+[closed_loop]
+scenarios = ["fig13"]
+"""
+    got = _errors(text, str(tmp_path / "spec.toml"))
+    assert got == [
+        (5, "centres.0.variables.1: no variable 'dd' in controller 'attraction' (known: d, phi, VR, VL)"),
+        (9, "centres.1.mirror: centres(d): the universe [0, 700] is not symmetric around 300"),
+        (13, "widths.0.bounds: widths(phi): bounds are factors of the start with 0 < lo <= 1 <= hi and lo < hi, "
+             "got [0.5, 0.9]"),
+        (17, "param.0.bounds: param(attraction.phi.Z.sigma): the start value 0.22 is outside the bounds [0.3, 0.5]"),
+    ]
+
+
+def test_a_number_tuned_twice_and_syntax_errors(tmp_path):
+    text = f"""\
+rules = "{RULES_DIR / 'attraction.rules'}"
+controller = "attraction"
+
+[[centres]]
+variables = ["VR"]
+
+[[param]]
+path = "VL.S.value"
+bounds = [0, 50]
+
+[closed_loop]
+scenarios = ["fig13"]
+"""
+    got = _errors(text, str(tmp_path / "spec.toml"))
+    # VR and VL are declared together: VL.S.value is VR.S.value, which centres(VR) already tunes
+    assert got == [(7, "param.0: attraction.VR.S.value is already tuned by centres(VR)")]
+    bad = _errors('rules = "x.rules"\ncontroller = [1,\n', str(tmp_path / "spec.toml"))
+    assert len(bad) == 1 and bad[0][1].startswith("not valid TOML")
+
+
+def test_one_objective_and_something_to_tune(tmp_path):
+    text = f'rules = "{CASES_DIR / "tipper.rules"}"\ncontroller = "tipper"\n'
+    got = _errors(text, str(tmp_path / "spec.toml"))
+    assert got == [(1, "(top level): give one objective: a [data] table or a [closed_loop] table")]
