@@ -1,8 +1,12 @@
 """CMA-ES over a problem's coordinates, one generation at a time, with a checkpoint after each.
 
-The state (`State`) holds the `cmaes.CMA` object itself (it pickles, random generator included), the
-evaluations spent and the history, so that a run resumed from any checkpoint ends exactly where an
-uninterrupted one does. The budget counts evaluations: whole generations are run while one more fits,
+The state (`State`) holds the `cmaes.CMA` object itself, the evaluations spent and the history. A CMA
+pickles without its random generator (cmaes' `__getstate__` drops `_rng`, an unpickled one draws from a fresh
+unseeded generator), so each generation reseeds it (`reseed_rng`, public) from the run's seed and the
+generation's number. A CMA also pickles its covariance as one triangle (made exactly symmetric again when
+loaded, which changes the last bits of what it samples next), so every run goes on from its own checkpoint
+after each generation (`run`): a run resumed from any checkpoint ends exactly where an uninterrupted one
+does, bit for bit. The budget counts evaluations: whole generations are run while one more fits,
 so a run spends at most `budget` (the start's own evaluation, the reference cost, is not counted).
 """
 
@@ -25,6 +29,7 @@ class State:
     digest: str
     cma: object
     start_cost: float
+    seed: int = 0
     evaluations: int = 0
     generation: int = 0
     best_z: list[float] = field(default_factory=list)
@@ -58,7 +63,13 @@ def start(digest: str, x0: np.ndarray, bounds: np.ndarray, sigma0: float, seed: 
     from cmaes import CMA
 
     cma = CMA(mean=np.asarray(x0, dtype=float), sigma=sigma0, bounds=bounds, seed=seed, population_size=population)
-    return State(digest, cma, start_cost, best_z=list(map(float, x0)), best_cost=start_cost)
+    state = State(digest, cma, start_cost, seed, best_z=list(map(float, x0)), best_cost=start_cost)
+    return State.loads(state.dumps())
+
+
+def generation_seed(seed: int, generation: int) -> int:
+    """The random seed of one generation's samples (a 32-bit mix of the run's seed and the generation)."""
+    return (seed * 0x9E3779B1 + generation * 0x85EBCA77 + 1) % 2**32
 
 
 def generations_left(state: State, budget: int) -> int:
@@ -69,6 +80,7 @@ def generations_left(state: State, budget: int) -> int:
 def step(state: State, costs_of: Callable[[Sequence[np.ndarray]], list[float]]) -> State:
     """One generation: ask, evaluate all at once, tell, record."""
     cma = state.cma
+    cma.reseed_rng(generation_seed(state.seed, state.generation))
     zs = [cma.ask() for _ in range(cma.population_size)]
     costs = [float(c) for c in costs_of(zs)]
     cma.tell(list(zip(zs, costs)))
@@ -88,6 +100,7 @@ def run(state: State, budget: int, costs_of: Callable[[Sequence[np.ndarray]], li
     """Generations until the budget is spent; `on_generation` (the checkpoint) after each."""
     for _ in range(generations_left(state, budget)):
         step(state, costs_of)
+        state = State.loads(state.dumps())  # on from the checkpoint itself, as a resumed run goes on
         if on_generation is not None:
             on_generation(state)
     return state
