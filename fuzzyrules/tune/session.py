@@ -42,6 +42,10 @@ class Session:
         self.train, self.heldout = objective.evaluators(spec, spec_text, self.problem)
         self.digest = spec.digest(self.problem.text)
         self.population = optimise.population_size(self.problem.size, spec.optimiser.population)
+        if self.budget < self.population:
+            raise TuneError([error(f"a budget of {self.budget} evaluations is less than one generation "
+                                   f"({self.population} candidates)", hint="raise the budget, or set "
+                                   "[optimiser] population", code="tune")])
 
     def costs_of(self, zs) -> list[float]:
         """A generation's costs (invalid candidates penalised, the rest in one evaluator call)."""
@@ -109,8 +113,11 @@ class Session:
         }, costs, summaries)
 
 
-def _short(title: str, width: int = 110) -> str:
-    return title if len(title) <= width else title[:width - 3] + "..."
+def _short(title: str, width: int = 100) -> str:
+    """The title on at most two lines."""
+    import textwrap
+
+    return "\n".join(textwrap.wrap(title, width, max_lines=2, placeholder=" ..."))
 
 
 def _png(fig) -> bytes:
