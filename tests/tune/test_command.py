@@ -9,6 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 import fuzzyrules
+from fuzzyrules.tune.optimise import State
 from fuzzyrules_cli.main import app
 from tests.conftest import CASES_DIR, RULES_DIR
 
@@ -53,8 +54,17 @@ seed = 4
     return spec
 
 
+def checkpoint(folder) -> dict:
+    """What a checkpoint holds, compared by value: its pickle's bytes also carry memory cmaes leaves
+    uninitialised (`np.empty` of a termination history it fills as it goes), which differs between processes."""
+    state = State.loads((folder / "checkpoint.pkl").read_bytes())
+    cma = state.cma
+    return {**{k: v for k, v in vars(state).items() if k != "cma"}, "mean": cma.mean.tolist(),
+            "sigma": float(cma._sigma), "C": cma._C.tolist(), "generation_cma": cma.generation}
+
+
 def _files(folder) -> dict[str, bytes]:
-    return {name: (folder / name).read_bytes() for name in (*OUTPUTS, "checkpoint.pkl")}
+    return {**{name: (folder / name).read_bytes() for name in OUTPUTS}, "checkpoint": checkpoint(folder)}
 
 
 def test_two_runs_give_identical_outputs(tipper_spec, tmp_path):
