@@ -1,8 +1,8 @@
 """Objectives: a candidate file -> a cost; lower is better.
 
 A candidate is the tuned text and its model, built and checked by `fuzzyrules.read_text`: one that fails
-the checks (`--strict` ones when the start file passes them) is never evaluated, it costs `PENALTY` (CMA-ES ranks candidates, so any cost above every real one
-would do). The costs of the valid ones come from an `Evaluator`, which sees a whole generation at once:
+the checks (`--strict` ones when the start file passes them) is never evaluated, it costs `PENALTY`
+(CMA-ES ranks candidates, so any cost above every real one would do). The costs of the valid ones come from an `Evaluator`, which sees a whole generation at once:
 
 - `DataFit`: a CSV of inputs and target outputs; the cost is the mean over the output columns of the RMSE
   sqrt(mean (y - t)^2) or the MAE mean |y - t|, in the outputs' units.

@@ -229,15 +229,16 @@ class Footprints(Block):
         self.relative = relative.pop()
         top = maximum if maximum is not None else (0.9 if self.relative else 2 * max(max(flat), 1e-12))
         if not top > 0 or (self.relative and top >= 1):
-            raise SpecProblem((*loc, "max"), f"{label}: max must be > 0{' and < 1 (a fraction of the pivot)' if self.relative else ''}, got {top:g}")
+            limit = " and < 1 (a fraction of the pivot)" if self.relative else ""
+            raise SpecProblem((*loc, "max"), f"{label}: max must be > 0{limit}, got {top:g}")
         if max(flat) > top:
             raise SpecProblem((*loc, "max"), f"{label}: a footprint starts wider ({max(flat):g}) than max {top:g}")
         self.top, self.tie, self.per = top, tie, per
-        n = per if tie else per * len(self.prints)
+        sides = ("spread",) if per == 1 else ("lower", "upper")
+        names = [f"{label} {s}" for s in sides] if tie else [f"{label} {fp.term} {s}" for fp in self.prints
+                                                              for s in sides]
         start = np.array(flat[:per] if tie else flat) / top
-        names = [f"{label} {fp.term} {side}" for fp in self.prints for side in (("spread",) if per == 1 else ("lower", "upper"))]
-        super().__init__(label, names[:n] if not tie else [f"{label} {s}" for s in (("spread",) if per == 1 else ("lower", "upper"))],
-                         np.zeros(n), np.ones(n), start, [i for i, _ in sites])
+        super().__init__(label, names, np.zeros(len(names)), np.ones(len(names)), start, [i for i, _ in sites])
 
     def _spreads(self, fp: _Footprint, all_sites: list[Site]) -> tuple[float, float]:
         p = fp.pivot_value
