@@ -59,7 +59,7 @@ def header(spec: TuneSpec, problem: Problem, state, costs: dict, version: str) -
 
 
 def report(spec: TuneSpec, problem: Problem, state, start: dict, tuned: dict, costs: dict, summaries: dict,
-           out_name: str, versions: dict) -> dict:
+           out_name: str, versions: dict, budget: int) -> dict:
     """The JSON-ready report."""
     z_tuned = np.asarray(state.best_z)
     return {
@@ -70,7 +70,7 @@ def report(spec: TuneSpec, problem: Problem, state, start: dict, tuned: dict, co
         "rules": {"input": problem.path, "output": out_name, "controller": spec.controller, "kind": spec.kind},
         "objective": objective_text(spec),
         "optimiser": {"method": "cmaes", "seed": spec.optimiser.seed, "population": state.cma.population_size,
-                      "sigma0": spec.optimiser.sigma0, "budget": spec.optimiser.budget,
+                      "sigma0": spec.optimiser.sigma0, "budget": budget,
                       "evaluations": state.evaluations, "generations": state.generation},
         "parameters": [{"path": problem.sites[i].path, "aliases": list(problem.sites[i].paths[1:]),
                         "start": problem.sites[i].value, "tuned": tuned.get(i, problem.sites[i].value)}

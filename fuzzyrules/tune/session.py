@@ -103,7 +103,7 @@ class Session:
         versions = {"fuzzyrules": fuzzyrules.__version__, "cmaes": cmaes.__version__, "numpy": np.__version__,
                     "matplotlib": matplotlib.__version__}
         content = report.report(self.spec, problem, state, start_values, tuned_values, costs, summaries, name,
-                                versions)
+                                versions, self.budget)
         title = f"{self.spec.controller} ({self.spec.kind.upper()}): {report.objective_text(self.spec)}"
         return Outputs({
             name: text,
