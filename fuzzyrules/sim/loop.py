@@ -91,7 +91,7 @@ def _avoidance_path(s: Scenario, preset: str):
     return path.with_name(robust.RULES) if preset == "robust" and s.rules.avoidance is None else path
 
 
-def _evaluators(scenarios: Sequence[Scenario], options: Options, documents: Mapping | None = None):
+def _evaluators(scenarios: Sequence[Scenario], options: Options, *, documents: Mapping | None = None):
     """Compiled controllers, one per distinct rules file, and the robots using each; a file in `documents`
     (path -> its loaded `Document`) is not read again."""
     documents = documents or {}
@@ -151,7 +151,9 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
     specs = [target_spec(s.target) for s in scenarios]
     targets = Targets.from_specs(specs)
     finals = np.array([final_point(spec) for spec in specs])
-    controllers = _evaluators(scenarios, options, documents)
+    # `_evaluators(scenarios, options)` is also a seam (tests swap in C controllers): documents only when given
+    controllers = (_evaluators(scenarios, options, documents=documents) if documents
+                   else _evaluators(scenarios, options))
 
     pose = np.array([[*s.robot.start, s.robot.heading] for s in scenarios], dtype=float)
     mode = np.full(n, ATTRACT)
