@@ -20,6 +20,7 @@ from fuzzyrules_cli import fmt as fmt_command
 from fuzzyrules_cli import interop as interop_command
 from fuzzyrules_cli import plot, shipped, simulate
 from fuzzyrules_cli import sweep as sweep_command
+from fuzzyrules_cli import tune as tune_command
 from fuzzyrules_cli.files import INTERRUPTS, Interrupted, ignore_swallowed_interrupts, raise_interrupted
 from fuzzyrules_cli.options import Format, Kind, Reducer
 
@@ -262,6 +263,7 @@ simulate.register(app)
 fmt_command.register(app)
 interop_command.register(app)
 sweep_command.register(app)
+tune_command.register(app)
 
 
 def main() -> None:
