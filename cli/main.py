@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 from fuzzyrules_cli import fmt as fmt_command
+from fuzzyrules_cli import lsp as lsp_command
 from fuzzyrules_cli import interop as interop_command
 from fuzzyrules_cli import plot, shipped, simulate
 from fuzzyrules_cli.files import INTERRUPTS, Interrupted, ignore_swallowed_interrupts, raise_interrupted
@@ -260,6 +261,7 @@ plot.register(app)
 simulate.register(app)
 fmt_command.register(app)
 interop_command.register(app)
+lsp_command.register(app)
 
 
 def main() -> None:
