@@ -28,6 +28,7 @@ from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges
 from fuzzyrules.compile.sampling import sample_points
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
+from fuzzyrules.notebook.outputs import Outputs
 from fuzzyrules.typereduce import centroid_interval
 from fuzzyrules.typereduce.karnik_mendel import seq_sum
 from fuzzyrules.typereduce.block import CODES
@@ -99,6 +100,11 @@ class Explanation:
     memberships: dict[str, dict[str, tuple[float, float]]]
     rules: tuple[tuple[int, str, float, float], ...]  # (index, rule text, w_lo, w_hi)
     outputs: dict[str, OutputTrace]
+
+    def _repr_html_(self) -> str:
+        from fuzzyrules.notebook.html import explanation_html  # Jupyter's view
+
+        return explanation_html(self)
 
 
 def _refuse_unchecked(controller: Controller) -> None:
@@ -452,12 +458,12 @@ class ControllerEvaluator:
         """Crisp outputs by name, shaped like the inputs (IT2: (y_l + y_r) / 2)."""
         _, shape, y_l, y_r = self._run(inputs)
         y = y_l if not self.interval else 0.5 * (y_l + y_r)
-        return {name: y[o].reshape(shape) for o, name in enumerate(self.outputs)}
+        return Outputs({name: y[o].reshape(shape) for o, name in enumerate(self.outputs)})
 
     def evaluate_interval(self, inputs: Mapping[str, object]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """[y_l, y_r] per output (T1, or IT2 without footprint: y_l == y_r)."""
         _, shape, y_l, y_r = self._run(inputs)
-        return {name: (y_l[o].reshape(shape), y_r[o].reshape(shape)) for o, name in enumerate(self.outputs)}
+        return Outputs({name: (y_l[o].reshape(shape), y_r[o].reshape(shape)) for o, name in enumerate(self.outputs)})
 
     def explain(self, point: Mapping[str, float]) -> Explanation:
         """Memberships, rule firings, consequent items, switch points and [y_l, y_r] for one input point."""

@@ -18,6 +18,7 @@ from fuzzyrules.compile.inputs import prepare_inputs
 from fuzzyrules.errors import CompileError, error
 from fuzzyrules.model.document import Document
 from fuzzyrules.model.system import Instance, Signal, System
+from fuzzyrules.notebook.outputs import Outputs
 
 
 def _stages(system: System, outputs: Mapping[str, tuple[str, ...]]) -> list[list[Instance]]:
@@ -130,7 +131,7 @@ class SystemEvaluator:
     def evaluate(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
         """The system outputs by name."""
         signals = self.evaluate_signals(inputs)
-        return {o.name.name: signals[str(o.source)] for o in self.system.outputs}
+        return Outputs({o.name.name: signals[str(o.source)] for o in self.system.outputs})
 
     def explain(self, point: Mapping[str, float]) -> dict[str, Explanation]:
         """One explanation per instance, in evaluation order, for one input point."""
