@@ -48,7 +48,7 @@ MAX_SHOWN = 200
 app = typer.Typer(
     name="fuzzy", help="Fuzzy controllers written in .rules files: check, evaluate (T1 and IT2), plot, "
                        "import and export fuzzylite / MATLAB / FCL engines, and simulate the paper's robot.",
-    context_settings={"help_option_names": ["-h", "--help"]}, no_args_is_help=True, add_completion=False,
+    context_settings={"help_option_names": ["-h", "--help"]}, no_args_is_help=True, add_completion=True,
     pretty_exceptions_enable=False, rich_markup_mode=None,
 )
 
@@ -274,7 +274,9 @@ def main() -> None:
         signal.signal(signal.SIGINT, raise_interrupted)
         sys.unraisablehook = ignore_swallowed_interrupts
     try:
-        code = app(standalone_mode=False)
+        # One name whatever starts it (`fuzzy`, `python -m fuzzyrules`): usage lines and shell completion's
+        # variable (_FUZZY_COMPLETE) read it.
+        code = app(standalone_mode=False, prog_name="fuzzy")
     except typer.Exit as e:
         code = e.exit_code
     except (Interrupted, KeyboardInterrupt, Abort):
