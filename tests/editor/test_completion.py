@@ -79,3 +79,10 @@ def test_the_grammar_keywords_are_read_from_the_grammar():
     assert {"controller", "system", "use", "if", "then", "is", "table", "where", "fou", "layer"} <= words
     assert {"and", "defuzzify", "activation", "very", "any"} <= words  # keyword terminals' alternatives
     assert "NAME" not in words and "triangle" not in words
+
+
+def test_a_buffer_that_never_parsed_still_gets_shapes_and_keywords():
+    text = "controller c {\n    input x in [0, 1] {\n        a = \n"
+    assert "triangle" in [c.label for c in complete(text, 2, len("        a = "), None)]
+    assert "input" in [c.label for c in complete(text + "    \n", 3, 4, None)]
+    assert [c.label for c in complete("", 0, 0, None)] == ["controller", "system", "use"]
