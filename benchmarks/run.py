@@ -4,7 +4,8 @@
 
 Cases: 1 IT2 centre of sets (attraction; PyIT2FLS), 2 T1 weighted average (attraction; pyfuzzylite,
 scikit-fuzzy's MFs), 3 T1 Mamdani centroid at 1000 points (tipper; pyfuzzylite, scikit-fuzzy's control API),
-4 closed-loop simulation throughput. Rates are medians of repeats timed with `time.perf_counter`; every peer
+4 closed-loop simulation throughput, 5 the fixed speed yardsticks of ../shared/bench (numpy and pure Python) on
+their controller, benchmarks/yardstick.rules (`yardstick.py`). Rates are medians of repeats timed with `time.perf_counter`; every peer
 row states its largest disagreement with fuzzyrules. Exits 1 when an asserted agreement fails.
 """
 
@@ -25,7 +26,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from benchmarks import cases, sim_bench
+from benchmarks import cases, sim_bench, yardstick
 from benchmarks.timing import machine_info
 
 DEFAULT = cases.Settings(batch=100_000, repeats=5, budget=0.5)
@@ -37,13 +38,13 @@ def _parse(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--quick", action="store_true", help="smoke run (~30 s): 1e4 points, 3 repeats, 20 seeds")
     p.add_argument("--seeds", type=int, default=None, help="robots per simulation batch (default 1000: the issue's study, measured; quick 20)")
     p.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write every figure here")
-    p.add_argument("--cases", default="1,2,3,4", help="comma-separated subset of the cases 1-4")
+    p.add_argument("--cases", default="1,2,3,4,5", help="comma-separated subset of the cases 1-5")
     args = p.parse_args(argv)
     if args.seeds is not None and args.seeds < 1:
         p.error(f"expected --seeds >= 1, but got {args.seeds}")
-    unknown = {c.strip() for c in args.cases.split(",")} - {"1", "2", "3", "4"}
+    unknown = {c.strip() for c in args.cases.split(",")} - {"1", "2", "3", "4", "5"}
     if unknown:
-        p.error(f"expected --cases from 1, 2, 3, 4, but got {', '.join(sorted(unknown))}")
+        p.error(f"expected --cases from 1, 2, 3, 4, 5, but got {', '.join(sorted(unknown))}")
     return args
 
 
@@ -140,7 +141,9 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[cases.Row] = []
     for key, label, run in (("1", "1: IT2 centre of sets, attraction", cases.it2_case),
                             ("2", "2: T1 weighted average, attraction", cases.t1_case),
-                            ("3", "3: T1 Mamdani centroid at 1000 midpoints, tipper", cases.mamdani_case)):
+                            ("3", "3: T1 Mamdani centroid at 1000 midpoints, tipper", cases.mamdani_case),
+                            ("5", "5: the speed yardsticks' controller, ours against ../shared/bench",
+                             yardstick.yardstick_case)):
         if key in wanted:
             console.log(f"case {label}")
             rows += run(settings)
@@ -162,7 +165,8 @@ def main(argv: list[str] | None = None) -> int:
         if mismatch is not None:
             console.print(f"  - PyIT2FLS lower/upper MFs vs fuzzyrules' fou.interval_pair: max |diff| {mismatch:.1e}")
         console.print("  ratio = fuzzyrules evals/s (same reducer, same mode) / peer evals/s; "
-                      "cpu = process CPU time / wall time (below 100 %: the run waited for a core)\n")
+                      "cpu = process CPU time / wall time (below 100 %: the run waited for a core)")
+        console.print("".join(f"  {line}\n" for line in yardstick.summary(rows)))
     if single or batches:
         console.print(_sim_table(single, batches))
         how = ("measured: the sum of the six batches above" if seeds == sim_bench.PROJECTED_SEEDS else

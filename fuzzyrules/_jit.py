@@ -28,7 +28,8 @@ ENABLED = numba is not None
 """True when kernels run compiled; callers pick their numpy twin otherwise."""
 
 _PACKAGE = Path(__file__).resolve().parent
-JITTED_MODULES = ("compile/bank.py", "compile/kernel.py", "typereduce/block.py", "robot/kernels.py")
+JITTED_MODULES = ("compile/bank.py", "compile/kernel.py", "typereduce/block.py", "robot/kernels.py",
+                  "compile/numpy_exp.py", "compile/scalar.py")
 """The modules with jitted functions (relative to the package), whose sources key the cache."""
 
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzyrules import _jit
-from fuzzyrules.compile import kernel
+from fuzzyrules.compile import kernel, parallel, scalar
 from fuzzyrules.compile.antecedent import Antecedents
 from fuzzyrules.compile.bank import MembershipBank
 from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
@@ -151,6 +151,10 @@ class ControllerEvaluator:
         self.rules = controller.rules()
         self.error_on_no_fire = controller.no_fire.kind == "error"
         self._general = None
+        self._point_entry = None  # the compiled one-point path, built by the first `point` call (scalar.py)
+        self.point_unsupported: str | None = None
+        self.threads: int | None = None
+        """Threads for large centre-of-sets batches; None: `parallel.threads()` (FUZZYRULES_THREADS, else the cores)."""
         if self._dispatch_general(controller, kind, resolution, sampling):
             return
         self.antecedents = Antecedents.build(self.rules, s.t_norm, s.s_norm)
@@ -427,10 +431,9 @@ class ControllerEvaluator:
             y, fired = np.empty((2, len(self._plans), n)), np.empty((len(self._plans), n), dtype=bool)
             if n <= COS_CHUNK:
                 self._cos(self._memberships(xs), y, fired)
-            else:
-                for s in range(0, n, COS_CHUNK):
-                    part = slice(s, s + COS_CHUNK)
-                    self._cos(self._memberships(np.ascontiguousarray(xs[:, part])), y[:, :, part], fired[:, part])
+            else:  # the chunks on `threads` threads (parallel.py): the same chunks, the same bits, whatever the count
+                parallel.run_chunks(n, COS_CHUNK, lambda part: self._cos(self._memberships(np.ascontiguousarray(
+                    xs[:, part])), y[:, :, part], fired[:, part]), self.threads)
             y_l, y_r = y[0], y[1]
         if not fired.all():
             values = dict(zip(self.inputs, xs))
@@ -450,9 +453,30 @@ class ControllerEvaluator:
 
     def evaluate(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
         """Crisp outputs by name, shaped like the inputs (IT2: (y_l + y_r) / 2)."""
+        if self._point_entry is not None:  # one point of plain numbers, once `point` has compiled its path
+            fast = scalar.evaluate_point(self._point_entry, inputs, self.inputs, self.outputs)
+            if fast is not None:
+                return fast
         _, shape, y_l, y_r = self._run(inputs)
         y = y_l if not self.interval else 0.5 * (y_l + y_r)
         return {name: y[o].reshape(shape) for o, name in enumerate(self.outputs)}
+
+    def point(self, *values: float) -> tuple[float, ...]:
+        """The crisp outputs (in the order of `outputs`) at one point: the inputs' values as floats, in the order
+        of `inputs`. The same numbers as `evaluate`, bit for bit, in one compiled call.
+
+        The first call compiles the controller's one-point path (cached on disk); a controller or a point that
+        path does not cover goes through `evaluate` (`point_unsupported` says why, None when covered).
+        `evaluate` of plain numbers takes the compiled path too, once it is built.
+        """
+        self.point, self._point_entry, self.point_unsupported = scalar.point_function(self)
+        return self.point(*values)
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state.pop("point", None)  # compiled code: built again on first use
+        state["_point_entry"] = None
+        return state
 
     def evaluate_interval(self, inputs: Mapping[str, object]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """[y_l, y_r] per output (T1, or IT2 without footprint: y_l == y_r)."""

@@ -1,0 +1,74 @@
+"""Batches on every core: a batch's chunks run on a pool of threads, the GIL released in the compiled loops.
+
+A centre-of-sets batch is cut into fixed chunks (`controller.COS_CHUNK` points); each chunk's memberships
+(numba `nogil` loops and numpy's exp, which releases the GIL) and reduction (`kernel.cos_from_literals`,
+`nogil`) are independent of the others and write their own slice of the outputs. The chunks are the same
+whatever the number of threads, so the results are the same bits with 1, 2 or 16 threads.
+
+The thread count: `FUZZYRULES_THREADS` (default: the cores this process may use), or `set_threads(n)`.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+
+_lock = threading.Lock()
+_pool: ThreadPoolExecutor | None = None
+_pool_size = 0
+_threads: int | None = None
+
+
+def cores() -> int:
+    """The cores this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def threads() -> int:
+    """The thread count batches use: `set_threads`'s, else `FUZZYRULES_THREADS`, else `cores()`."""
+    if _threads is not None:
+        return _threads
+    value = os.environ.get("FUZZYRULES_THREADS", "").strip()
+    if value:
+        try:
+            n = int(value)
+        except ValueError:
+            raise ValueError(f"FUZZYRULES_THREADS must be a whole number >= 1, got {value!r}") from None
+        if n < 1:
+            raise ValueError(f"FUZZYRULES_THREADS must be a whole number >= 1, got {value!r}")
+        return n
+    return cores()
+
+
+def set_threads(n: int | None) -> None:
+    """Use `n` threads for batches from now on (None: back to `FUZZYRULES_THREADS` / the cores)."""
+    global _threads
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 1):
+        raise ValueError(f"the thread count must be a whole number >= 1, got {n!r}")
+    _threads = n
+
+
+def _executor(size: int) -> ThreadPoolExecutor:
+    global _pool, _pool_size
+    with _lock:
+        if _pool is None or _pool_size != size:
+            if _pool is not None:
+                _pool.shutdown(wait=False)
+            _pool, _pool_size = ThreadPoolExecutor(size, thread_name_prefix="fuzzyrules"), size
+        return _pool
+
+
+def run_chunks(n: int, chunk: int, work: Callable[[slice], None], count: int | None = None) -> None:
+    """Call `work(slice)` on each chunk ``[s, s + chunk)`` of ``range(n)``, on `count` (default `threads()`)
+    threads; one thread runs them in order. Exceptions are raised in the caller, the first chunk's first."""
+    parts = [slice(s, min(s + chunk, n)) for s in range(0, n, chunk)]
+    count = threads() if count is None else count
+    if count <= 1 or len(parts) <= 1:
+        for part in parts:
+            work(part)
+        return
+    pool = _executor(count)
+    for future in [pool.submit(work, part) for part in parts]:
+        future.result()
