@@ -30,7 +30,7 @@ from fuzzyrules.compile.operators import S_NORMS, T_NORMS, apply_hedges
 from fuzzyrules.shapes.sampling import sample_points
 from fuzzyrules.errors import CompileError, EvaluationError, error
 from fuzzyrules.model.controller import Controller
-from fuzzyrules.notebook.outputs import Outputs
+from fuzzyrules.compile.outputs import Outputs
 from fuzzyrules.typereduce import centroid_interval
 from fuzzyrules.typereduce.karnik_mendel import seq_sum
 from fuzzyrules.typereduce.block import CODES
@@ -102,11 +102,6 @@ class Explanation:
     memberships: dict[str, dict[str, tuple[float, float]]]
     rules: tuple[tuple[int, str, float, float], ...]  # (index, rule text, w_lo, w_hi)
     outputs: dict[str, OutputTrace]
-
-    def _repr_html_(self) -> str:
-        from fuzzyrules.notebook.html import explanation_html  # Jupyter's view
-
-        return explanation_html(self)
 
 
 def _refuse_unchecked(controller: Controller) -> None:

@@ -18,7 +18,7 @@ from fuzzyrules.compile.inputs import prepare_inputs
 from fuzzyrules.errors import CompileError, error
 from fuzzyrules.model.document import Document
 from fuzzyrules.model.system import Instance, Signal, System
-from fuzzyrules.notebook.outputs import Outputs
+from fuzzyrules.compile.outputs import Outputs
 
 
 def _stages(system: System, outputs: Mapping[str, tuple[str, ...]]) -> list[list[Instance]]:

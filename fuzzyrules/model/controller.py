@@ -149,8 +149,3 @@ class Controller(Node):
     def output_names(self) -> tuple[str, ...]:
         """Output names in declaration order."""
         return tuple(v.name for v in self.outputs)
-
-    def _repr_html_(self) -> str:
-        from fuzzyrules.notebook.html import controller_html  # Jupyter's view, with the membership functions
-
-        return controller_html(self)

@@ -54,8 +54,3 @@ class Document(Node):
     def entities(self) -> tuple[Controller | System, ...]:
         """Controllers then systems of this file."""
         return (*self.controllers, *self.systems)
-
-    def _repr_html_(self) -> str:
-        from fuzzyrules.notebook.html import document_html  # Jupyter's view
-
-        return document_html(self)

@@ -73,8 +73,3 @@ class System(Node):
     def output_names(self) -> tuple[str, ...]:
         """System output names in declaration order."""
         return tuple(o.name.name for o in self.outputs)
-
-    def _repr_html_(self) -> str:
-        from fuzzyrules.notebook.html import system_html  # Jupyter's view
-
-        return system_html(self)

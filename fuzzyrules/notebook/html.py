@@ -1,4 +1,5 @@
-"""HTML views of the library's objects for Jupyter (`_repr_html_`): small tables, figures as embedded PNG.
+"""HTML views of the library's objects for Jupyter (registered by `fuzzyrules.notebook`): small tables,
+figures as embedded PNG.
 
 Every text that comes from a file or a user is escaped. A figure that cannot be drawn is replaced by a
 line saying why (the view itself never fails because of a figure).
@@ -55,9 +56,10 @@ def _universe(v) -> str:
 
 def document_html(document) -> str:
     """A file: its errors (if any), then one line per controller and system."""
+    from fuzzyrules.checks import errors as errors_of
     from fuzzyrules.model.controller import Controller
 
-    errors = document.errors()
+    errors = errors_of(document)
     parts = [f"<p><b>{escape(document.path)}</b>: {len(document.controllers)} controller(s), "
              f"{len(document.systems)} system(s), {len(errors)} error(s)</p>"]
     if errors:

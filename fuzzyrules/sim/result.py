@@ -51,10 +51,6 @@ class SimResult:
         """Number of robots."""
         return self.pose.shape[1]
 
-    def _repr_html_(self) -> str:
-        from fuzzyrules.notebook.html import sim_result_html  # Jupyter's view, with the paths
-
-        return sim_result_html(self)
 
     def robot(self, i: int) -> dict[str, np.ndarray]:
         """The logged signals of robot i, cut at its last active tick (for CSV and plots).

@@ -25,8 +25,9 @@ LAYERS = (
     ("typereduce", "robot"),  # IT2 type reducers; the robot model
     ("compile", "control"),  # model -> evaluators; the tracking controllers
     ("fuzzyrules",),  # the public face: load, compile, ...
-    ("interop", "export_c", "sim"),  # other tools' formats; C export; the closed-loop simulator
-    ("plot", "study", "__main__"),  # figures; sweeps over simulations; `python -m fuzzyrules`
+    ("interop", "export_c", "sim", "editor"),  # other tools' formats; C export; the simulator; editor services
+    ("plot", "study"),  # figures; sweeps over simulations
+    ("tune", "notebook", "__main__"),  # tuning; Jupyter's views; `python -m fuzzyrules`
 )
 LEVEL = {unit: level for level, units in enumerate(LAYERS) for unit in units}
 
