@@ -113,7 +113,8 @@ def sweep(plan: Plan, text: str, out: Path, executor, *, force: bool = False, fa
              "noise.png": figures.against_noise(outcome.summary, s.level)}
     digests = {name: _sha(data) for name, data in files.items()}
     digests["runs.parquet"] = manifests.file_digest(runs_path)
-    files["manifest.json"] = (json.dumps(manifests.manifest(plan, text, digests, len(failed)), indent=1) + "\n").encode()
+    manifest = manifests.manifest(plan, text, digests, len(failed))
+    files["manifest.json"] = (json.dumps(manifest, indent=1) + "\n").encode()
     for name, data in files.items():
         write_atomic(out / name, data)
     outcome.files = [runs_path] + [out / name for name in files]

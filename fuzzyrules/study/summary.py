@@ -87,7 +87,8 @@ def _block(c, rows, base_rows, variant, baseline, settings) -> list[dict]:
             both = ok & base_ok
             s = paired_summary(c[metric][rows][both], c[metric][base_rows][both], lower_is_better=lower, **boot)
             row.update(pairs=s["n"], mean_baseline_paired=s["mean_it2"], mean_variant_paired=s["mean_t1"],
-                       mean_diff=s["mean"], median_diff=s["median"], relative_mean_diff_percent=s["relative_mean_percent"],
+                       mean_diff=s["mean"], median_diff=s["median"],
+                       relative_mean_diff_percent=s["relative_mean_percent"],
                        wins=s["losses_it2"], losses=s["wins_it2"], ties=s["ties"], p_value=s["p_value"],
                        win_rate=None if not s["n"] else (s["losses_it2"] + 0.5 * s["ties"]) / s["n"])
             for name in ("mean", "median"):

@@ -68,8 +68,9 @@ def test_the_summary_follows_from_the_runs(reference):
     assert line["pairs"] == "0" and line["mean_diff"] == ""
     # the path of the runs, whether or not they succeed, is in runs.parquet: the paired design gives the
     # same scenario and seed to both variants; IT2's path differs from T1's (other controllers)
-    t1 = {(r["source_index"], r["seed"]): r["path_total"] for r in rows if r["variant"] == "t1" and r["condition_index"] == 1}
-    it2 = {(r["source_index"], r["seed"]): r["path_total"] for r in rows if r["variant"] == "it2" and r["condition_index"] == 1}
+    noisy = [r for r in rows if r["condition_index"] == 1]
+    t1 = {(r["source_index"], r["seed"]): r["path_total"] for r in noisy if r["variant"] == "t1"}
+    it2 = {(r["source_index"], r["seed"]): r["path_total"] for r in noisy if r["variant"] == "it2"}
     assert t1.keys() == it2.keys() and t1 != it2
 
 

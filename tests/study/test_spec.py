@@ -44,7 +44,8 @@ def test_random_sets_count_and_per_seed(tmp_path):
 
 
 @pytest.mark.parametrize("text, line, needle", [
-    ('[scenarios]\nshipped = ["fig13"]\n[variants.a]\ntype = "t3"\n', 4, "variants.a.type: Input should be 't1' or 'it2'"),
+    ('[scenarios]\nshipped = ["fig13"]\n[variants.a]\ntype = "t3"\n', 4,
+     "variants.a.type: Input should be 't1' or 'it2'"),
     ('[scenarios]\nshipped = ["fig13"]\n[variants.a]\nfou_scale = -1\n', 4, "variants.a.fou_scale"),
     ('[scenarios]\nshipped = ["fig13"]\n[variants.a.control]\nd_onn = 3\n', 4, "variants.a.control.d_onn: unknown key"),
     ('[scenarios]\nshipped = ["fig13"]\n[variants.a]\n[noise]\nsensor = [0, "x"]\n', 5, "noise.sensor.1"),
