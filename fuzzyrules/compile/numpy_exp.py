@@ -19,6 +19,7 @@ import functools
 import numpy as np
 
 from fuzzyrules import _jit
+from fuzzyrules._jit import jit
 
 SYMBOL = "fuzzyrules_numpy_exp_f64"
 NPY_DOUBLE = 12  # numpy's type number of float64
@@ -67,7 +68,7 @@ LOOP = _declare() if _jit.ENABLED else None
 
 
 if LOOP is not None:
-    @_jit.jit
+    @jit
     def exp_inplace(x, start, stop, call):
         """x[start:stop, 0] = exp(x[start:stop, 0]) by numpy's loop; x is C-contiguous (rows, 1) float64.
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from fuzzyrules import _jit
+from fuzzyrules._jit import jit
 from fuzzyrules.compile import numpy_exp
 from fuzzyrules.compile.bank import _fill
 from fuzzyrules.compile.kernel import cos_from_literals
@@ -98,7 +99,7 @@ def _memberships(values, clamp, lo, hi, n_rows, lin_rows, lin_inputs, a, ab, d, 
     return rows
 
 
-_memberships_jit = _jit.jit(_memberships)
+_memberships_jit = jit(_memberships)
 
 
 def _closure(clamp, lo, hi, n_rows, lin_rows, lin_inputs, a, ab, d, dc, left, right, height, scaled, g_rows,
@@ -111,7 +112,7 @@ def _closure(clamp, lo, hi, n_rows, lin_rows, lin_inputs, a, ab, d, dc, left, ri
 
     n_out, width = defaults.shape[0], conj_lo.shape[1]
 
-    @_jit.jit
+    @jit
     def point(values):
         rows = _memberships_jit(values, clamp, lo, hi, n_rows, lin_rows, lin_inputs, a, ab, d, dc, left, right,
                                 height, scaled, g_rows, g_inputs, g_mean, g_q, g_start, g_stop, g_scaled, g_height)
