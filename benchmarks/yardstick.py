@@ -10,7 +10,9 @@ the pure-Python `scalar_it2_cos` / `scalar_t1_wa`). Every yardstick row gives ou
 from __future__ import annotations
 
 import importlib
+import statistics
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -56,6 +58,24 @@ def _points_loop(fn, d, phi, cfg: Settings):
     return timing, {"VR": out[:, 0], "VL": out[:, 1]}
 
 
+def paired_ratio(ours, theirs, rounds: int = 15, budget: float = 0.05, limit: int = 50_000) -> float:
+    """Median over `rounds` of (our rate / their rate), each round timing ours then theirs for about `budget`
+    seconds each: interleaved, so that a machine whose load swings between rows still compares like with like.
+    `ours(k)` and `theirs(k)` evaluate k <= `limit` points."""
+    def rate(run, k):
+        start = time.perf_counter()
+        run(k)
+        return k / (time.perf_counter() - start)
+
+    ks = []
+    for run in (ours, theirs):  # calibrate k to the budget once, on a warm run
+        k = 8
+        while k / rate(run, k) < budget / 2 and 2 * k <= limit:
+            k *= 2
+        ks.append(k)
+    return statistics.median(rate(ours, ks[0]) / rate(theirs, ks[1]) for _ in range(rounds))
+
+
 def yardstick_case(cfg: Settings) -> list[Row]:
     """IT2 KM and T1 weighted average on the yardstick controller: ours, numpy's, pure Python's."""
     ref = _reference()
@@ -98,7 +118,18 @@ def yardstick_case(cfg: Settings) -> list[Row]:
         timing, got = _points_loop(fn, d, phi, cfg)
         row = Row(case, engine, "single", timing, note="yardstick (../shared/bench), one point per call")
         agreement(row, got, out, TOL)
+        pts = [(float(a), float(b)) for a, b in zip(d[:50_000], phi[:50_000])]
+        row.extra["paired_ratio"] = paired_ratio(lambda k: [ours.point(a, b) for a, b in pts[:k]],
+                                                 lambda k: [fn(a, b) for a, b in pts[:k]])
         rows.append(row)
+        for engine, fn in batch_refs:
+            ours.threads = 1
+            one = paired_ratio(lambda k: ours.evaluate({"d": d[:k], "phi": phi[:k]}), _chunked(fn, d, phi), 9, 0.2,
+                               cfg.batch)
+            ours.threads = None
+            every = paired_ratio(lambda k: ours.evaluate({"d": d[:k], "phi": phi[:k]}), _chunked(fn, d, phi), 9, 0.2,
+                               cfg.batch)
+            next(r for r in rows if r.engine == engine).extra["paired_ratio"] = (one, every)
     _ratios(rows)
     return rows
 
@@ -124,4 +155,9 @@ def summary(rows: list[Row]) -> list[str]:
             for mine in (r for r in here if r.mode == mode and r.engine.startswith("fuzzyrules")):
                 parts = ", ".join(f"{mine.timing.rate / y.timing.rate:.1f}x {y.engine}" for y in yards)
                 lines.append(f"{case}: {mine.engine}: {parts}")
+        for y in (r for r in here if "paired_ratio" in r.extra):
+            paired = y.extra["paired_ratio"]
+            what = (f"1 thread {paired[0]:.1f}x, every core {paired[1]:.1f}x" if isinstance(paired, tuple)
+                    else f"point() {paired:.1f}x")
+            lines.append(f"{case}: interleaved (median of paired rounds) vs {y.engine}: {what}")
     return lines
