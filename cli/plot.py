@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 from fuzzyrules_cli import shipped
 from fuzzyrules_cli.files import write_atomic
+from fuzzyrules_cli.options import Kind
 
 from fuzzyrules.errors import FuzzyRulesError, error
 
@@ -92,13 +93,15 @@ def plot(
         "--inputs", help="The input(s) along the surface's axes: X,Y (or X for a line plot).")] = None,
     fix: Annotated[list[str] | None, typer.Option(
         "--fix", help="NAME=VALUE for an input not plotted (default: the middle of its universe); repeated.")] = None,
+    kind: Annotated[Kind | None, typer.Option(
+        "--type", "-t", help="Surfaces of T1 or IT2 only [default: both where IT2 applies, else T1].",
+        show_default=False)] = None,
 ) -> None:
     """Plot membership functions or control surfaces.
 
-    Membership functions (with IT2 footprints) or T1 / IT2 control surfaces, as PNG files.
+    Membership functions (with IT2 footprints) or T1 / IT2 control surfaces, as PNG files. With --all, a
+    figure that fails is reported and the others are still written (exit 1 at the end).
     """
-    from rich.markup import escape
-
     import fuzzyrules
     from fuzzyrules import plot as fplot  # matplotlib is imported only when plotting
 
@@ -121,17 +124,48 @@ def plot(
             if not targets:
                 raise FuzzyRulesError([error(f"{file} defines nothing to plot")])
         paths = _destinations(targets, out, file.stem)
-        for target, path in zip(targets, paths):
-            figure = fplot.render(document, target, fou_scale=fou_scale, resolution=resolution, inputs=axes,
-                                  fix=fixed)
-            data = fplot.to_png(figure)
-            try:
-                write_atomic(path, data)
-            except OSError as e:
-                raise FuzzyRulesError([error(f"cannot write {path}: {e.strerror or e}")]) from None
-            console.print(escape(f"wrote {path}"), highlight=False, soft_wrap=True)
     except FuzzyRulesError as e:
         _fail(console, e)
+    options = dict(fou_scale=fou_scale, resolution=resolution, inputs=axes, fix=fixed,
+                   kinds=(kind.value,) if kind is not None else None)
+    failed = _write_all(console, document, list(zip(targets, paths)), options)
+    if failed:
+        console.print(f"{len(failed)} of {len(targets)} figure(s) failed: {', '.join(failed)}", highlight=False,
+                      soft_wrap=True)
+        raise typer.Exit(EXIT_INVALID_INPUT)
+
+
+def _write_all(console: Console, document, jobs, options) -> list[str]:
+    """Render and write each (target, path); a failing figure is reported and the rest are still written.
+
+    Returns the names of the files that failed. A progress bar runs when there are several figures.
+    """
+    from rich.markup import escape
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from fuzzyrules import plot as fplot
+    from fuzzyrules_cli import render
+
+    failed = []
+    bar = Progress(TextColumn("[bold]plotting"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                   console=console, transient=True, disable=len(jobs) < 2)
+    with bar:
+        task = bar.add_task("plot", total=len(jobs))
+        for target, path in jobs:
+            try:
+                data = fplot.to_png(fplot.render(document, target, **options))
+                try:
+                    write_atomic(path, data)
+                except OSError as e:
+                    raise FuzzyRulesError([error(f"cannot write {path}: {e.strerror or e}")]) from None
+                console.print(escape(f"wrote {path}"), highlight=False, soft_wrap=True)
+            except FuzzyRulesError as e:
+                console.print(escape(f"{path.name}: failed"), highlight=False, soft_wrap=True)
+                for d in e.diagnostics:
+                    render.diagnostic(console, d, e.sources or document.sources())
+                failed.append(path.name)
+            bar.advance(task)
+    return failed
 
 
 def register(app: typer.Typer) -> None:

@@ -68,7 +68,11 @@ class SystemEvaluator:
         self.system = system
         self.name = system.name
         self.kind = kind
-        self.inputs = system.input_names
+        # an input nothing reads is not asked for (`fuzzy check` warns of it); a value given for it is ignored
+        read = {str(w.source) for i in system.instances() for w in i.wires if isinstance(w.source, Signal)}
+        read |= {str(o.source) for o in system.outputs}
+        self.inputs = tuple(n for n in system.input_names if n in read)
+        self.unread = tuple(n for n in system.input_names if n not in read)
         self.outputs = system.output_names
         self.universes = {v.name: (v.lo, v.hi) if v.outside == "clamp" else (-math.inf, math.inf)
                           for v in system.inputs}
@@ -88,6 +92,8 @@ class SystemEvaluator:
 
     def evaluate_signals(self, inputs: Mapping[str, object]) -> dict[str, np.ndarray]:
         """Every signal: the system inputs and each `instance.output`, shaped like the inputs."""
+        if self.unread and isinstance(inputs, Mapping):
+            inputs = {k: v for k, v in inputs.items() if k not in self.unread}
         values, shape, n = prepare_inputs(inputs, self.inputs, self.universes, self.clamp, self.name)
         signals: dict[str, np.ndarray] = dict(values)
         for stage in self._groups:

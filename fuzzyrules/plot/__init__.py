@@ -60,11 +60,12 @@ def surface_target(document: Document, name: str | None, output: str) -> PlotTar
 
 
 def plot_targets(document: Document, name: str | None = None) -> list[PlotTarget]:
-    """Every variable of every controller of the file and every output surface of its controllers and systems.
+    """Every variable of every controller of the file and of the files it uses, and every output surface of
+    those controllers and systems (a used definition that a name of the file hides is left out).
 
     `name` restricts them to one controller or system (which may come from a used file).
     """
-    entities = [find_entity(document, name)] if name is not None else list(document.entities)
+    entities = [find_entity(document, name)] if name is not None else _visible(document)
     out = []
     for e in entities:
         if e.kind == "controller":
@@ -74,13 +75,19 @@ def plot_targets(document: Document, name: str | None = None) -> list[PlotTarget
     return out
 
 
+def _visible(document: Document) -> list:
+    """The controllers and systems `document` sees by name: its own, then those of its used files."""
+    return [document.find(n) for n in document.visible_names()]
+
+
 def render(document: Document, target: PlotTarget, *, fou_scale: float = 1.0, resolution: int = RESOLUTION,
-           inputs=None, fix=None, reducer: str | None = None) -> Figure:
-    """The figure of one target (`inputs`, `fix`, `resolution` and `reducer` apply to surfaces only)."""
+           inputs=None, fix=None, reducer: str | None = None, kinds=None) -> Figure:
+    """The figure of one target (`inputs`, `fix`, `resolution`, `reducer` and `kinds` ("t1", "it2"; None:
+    both where IT2 applies) apply to surfaces only)."""
     if target.kind == "variable":
         return membership_figure(document, target.entity, target.name, fou_scale=fou_scale)
     return surface_figure(document, target.entity, target.name, inputs=inputs, fix=fix, fou_scale=fou_scale,
-                          resolution=resolution, reducer=reducer)
+                          resolution=resolution, reducer=reducer, kinds=kinds)
 
 
 def to_png(figure: Figure, dpi: int | None = None) -> bytes:

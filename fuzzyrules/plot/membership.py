@@ -11,12 +11,13 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair, nominal
+from fuzzyrules.compile.fou import consequent_interval, footprint_problem, interval_pair
 from fuzzyrules.errors import CompileError, error
 from fuzzyrules.model.controller import Controller
 from fuzzyrules.model.document import Document
 from fuzzyrules.model.system import System
 from fuzzyrules.model.variables import Variable
+from fuzzyrules.plot.terms import curve, drawing, expression, formulas_are_memberships, landmarks
 from fuzzyrules.suggest import did_you_mean
 
 MF_SIZE = (8.0, 4.5)
@@ -25,6 +26,8 @@ DPI = 120
 SAMPLES = 1201
 """Points per universe (the shapes' breakpoints inside the universe are added, so corners stay sharp)."""
 FOU_ALPHA = 0.3
+ROW = 0.3
+"""Inches per line of a table of linear / formula consequents."""
 TOP = 1.13
 """Upper y limit: room above membership 1 for the term labels."""
 
@@ -112,8 +115,10 @@ def find_variable(controller: Controller, name: str) -> Variable:
 
 def _landmarks(shape) -> list[float]:
     """x values that show a shape: its breakpoints, a gaussian's mean +- 3 sigma, a sigmoid's knee."""
-    p = {k: v for k, v in shape.params().items() if k != "height"}
     kind = shape.kind
+    if kind in ("discrete", "formula", "linear"):
+        return landmarks(shape)
+    p = {k: v for k, v in shape.params().items() if k != "height"}
     if kind == "gaussian":
         return [p["mean"] - 3 * p["sigma"], p["mean"], p["mean"] + 3 * p["sigma"]]
     if kind == "gaussian2":
@@ -157,7 +162,7 @@ def _grid(variable: Variable) -> np.ndarray:
     for t in variable.terms:
         explicit = (t.fou.lower, t.fou.upper) if t.fou is not None and t.fou.kind == "explicit" else ()
         for shape in (t.shape, *explicit):
-            extra += [v for k, v in shape.params().items() if k != "height"]
+            extra += landmarks(shape)
     extra = [v for v in extra if lo <= v <= hi]
     return np.unique(np.concatenate([np.linspace(lo, hi, SAMPLES), np.asarray(extra, dtype=float)]))
 
@@ -176,19 +181,25 @@ def _label(ax, x: float, y: float, text: str, color, lo: float, hi: float) -> No
                 fontsize=10, fontweight="bold", gid=f"label:{text}", annotation_clip=False)
 
 
-def draw_variable(ax, variable: Variable, fou_scale: float = 1.0) -> dict[str, int]:
+def draw_variable(ax, variable: Variable, fou_scale: float = 1.0, formulas_mf: bool = True) -> dict[str, int]:
     """Draw every term of `variable` on `ax`; returns counts: "fou" (shaded regions), of which
-    "footprints" (FOUs of MFs) and "intervals" (interval consequents), and "crisp" (stems).
+    "footprints" (FOUs of MFs) and "intervals" (interval consequents), "crisp" (stems) and "expressions"
+    (linear and formula consequents: not functions of x, so not drawn here; see `expression_table`).
+    `formulas_mf`: a formula term is a membership function of x (`terms.formulas_are_memberships`).
 
     Artists carry gids: `nominal:TERM`, `fou:TERM` (the shaded footprint or interval band), `lower:TERM`,
     `upper:TERM`, `stem:TERM`, `label:TERM`.
     """
     lo, hi = plot_range(variable)
     x = _grid(variable)
-    counts = {"fou": 0, "footprints": 0, "intervals": 0, "crisp": 0}
+    counts = {"fou": 0, "footprints": 0, "intervals": 0, "crisp": 0, "expressions": 0}
     for term, color in zip(variable.terms, colors(len(variable.terms))):
         it2 = term.fou is not None and fou_scale > 0
-        if term.shape.kind == "constant":
+        how = drawing(term, formulas_mf)
+        if how == "expression":
+            counts["expressions"] += 1
+            continue
+        if how == "stem":
             c = term.shape.value
             counts["crisp"] += 1
             if it2:
@@ -200,7 +211,7 @@ def draw_variable(ax, variable: Variable, fou_scale: float = 1.0) -> dict[str, i
             ax.plot([c], [1.0], marker="o", markersize=5, color=color, gid=f"nominal:{term.name}")
             _label(ax, c, 1.025, term.name, color, lo, hi)
             continue
-        mu = nominal(term.shape)(x)
+        mu = curve(term, x)
         top = mu
         if it2:
             why = footprint_problem(term, fou_scale)
@@ -216,7 +227,8 @@ def draw_variable(ax, variable: Variable, fou_scale: float = 1.0) -> dict[str, i
             counts["footprints"] += 1
             top = np.maximum(mu, upper)
         ax.plot(x, mu, color=color, linewidth=1.8, gid=f"nominal:{term.name}")
-        _label(ax, _peak_x(x, mu), float(top.max()) + 0.025, term.name, color, lo, hi)
+        _label(ax, _peak_x(x, np.nan_to_num(mu)), float(np.nanmax(top, initial=0.0)) + 0.025, term.name, color,
+               lo, hi)
     ax.set_xlim(lo, hi)
     ax.set_ylim(0.0, TOP)
     ax.set_yticks(np.linspace(0.0, 1.0, 6))
@@ -259,16 +271,50 @@ def membership_figure(document: Document, controller: str | None, variable: str,
         raise CompileError([error(f"fou_scale must be a finite number >= 0, got {fou_scale}")])
     entity = find_entity(document, controller, want="controller", has=variable)
     var = find_variable(entity, variable)
-    fig = Figure(figsize=MF_SIZE, dpi=DPI, layout="constrained")
-    ax = fig.add_subplot()
-    counts = draw_variable(ax, var, fou_scale)
-    has_curves = any(t.shape.kind != "constant" for t in var.terms)
-    _legend(ax, counts, has_curves)
+    formulas_mf = formulas_are_memberships(entity, var)
+    kinds = [drawing(t, formulas_mf) for t in var.terms]
+    listed = [t for t, how in zip(var.terms, kinds) if how == "expression"]
+    drawn = len(listed) < len(var.terms)
+    # a table of expressions needs about ROW inches a line: the figure grows with it (MF_SIZE without one)
+    table_height = 0.45 + ROW * (len(listed) + 1) if listed else 0.0
+    height = max(MF_SIZE[1], (3.4 if drawn else 0.6) + table_height) if listed else MF_SIZE[1]
+    fig = Figure(figsize=(MF_SIZE[0], height), dpi=DPI, layout="constrained")
+    if drawn and listed:
+        ax, table_ax = fig.subplots(2, 1, height_ratios=(height - table_height, table_height))
+    elif listed:
+        ax, table_ax = None, fig.add_subplot()
+    else:
+        ax, table_ax = fig.add_subplot(), None
+    counts = {"fou": 0}
+    if ax is not None:
+        counts = draw_variable(ax, var, fou_scale, formulas_mf)
+        _legend(ax, counts, "curve" in kinds)
+    if table_ax is not None:
+        expression_table(table_ax, var, listed)
     if counts["fou"]:
         detail = f"IT2, fou_scale = {fou_scale:g}"
     elif fou_scale == 0 and any(t.fou is not None for t in var.terms):
         detail = "fou_scale = 0: IT2 = T1"
     else:
         detail = "T1 only: no footprint of uncertainty"
-    ax.set_title(f"{entity.name}: {var.role} {var.name} ({detail})", fontsize=11)
+    (ax or table_ax).set_title(f"{entity.name}: {var.role} {var.name} ({detail})", fontsize=11)
     return fig
+
+
+def expression_table(ax, variable: Variable, terms) -> None:
+    """The `linear` and `formula` consequents of `variable` as a table: term, value (a function of the
+    inputs, not of the output's x). The table carries the gid `expressions`."""
+    ax.set_axis_off()
+    unit = f" [{variable.unit}]" if variable.unit else ""
+    rows = [[t.name, f"{t.shape.kind}", f"{variable.name} = {expression(t)}{unit}"] for t in terms]
+    table = ax.table(cellText=rows, colLabels=["term", "kind", "consequent value (Takagi-Sugeno)"],
+                     cellLoc="left", colLoc="left", bbox=(0.0, 0.0, 1.0, 1.0), colWidths=[0.15, 0.13, 0.72])
+    table.auto_set_font_size(False)
+    table.set_fontsize(10)
+    table.set_gid("expressions")
+    for (row, _), cell in table.get_celld().items():
+        cell.set_edgecolor("0.75")
+        cell.PAD = 0.02  # of the cell's width: the default 0.1 indents the wide column by an inch
+        if row == 0:
+            cell.set_text_props(fontweight="bold")
+            cell.set_facecolor("0.93")

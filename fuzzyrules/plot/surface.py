@@ -48,19 +48,21 @@ class Surface:
     axes: tuple[Variable, ...]  # the plotted inputs, 1 or 2
     grid: tuple[np.ndarray, ...]  # their sample points
     fixed: dict[str, float]  # the other inputs
-    t1: np.ndarray
-    it2: np.ndarray
+    t1: np.ndarray | None  # None when not computed (see `kinds`)
+    it2: np.ndarray | None
     it2_lo: np.ndarray | None  # [y_l, y_r] (controllers only)
     it2_hi: np.ndarray | None
     fou_scale: float
     reducer: str | None
     interval: bool  # whether the IT2 evaluator has any footprint (else IT2 == T1 exactly)
     notes: tuple[str, ...] = field(default=())
+    kinds: tuple[str, ...] = ("t1", "it2")
+    """The evaluations computed: ("t1",), ("it2",) or both."""
 
     @property
-    def diff(self) -> np.ndarray:
-        """IT2 - T1."""
-        return self.it2 - self.t1
+    def diff(self) -> np.ndarray | None:
+        """IT2 - T1 (None unless both were computed)."""
+        return self.it2 - self.t1 if self.t1 is not None and self.it2 is not None else None
 
 
 # ---------------------------------------------------------------- evaluation
@@ -182,8 +184,8 @@ def _check_options(entity, output: str, inputs: Sequence[str] | None, fix: Mappi
 
 def compute_surface(document: Document, name: str | None, output: str, *, inputs: Sequence[str] | None = None,
                     fix: Mapping[str, float] | None = None, fou_scale: float = 1.0, resolution: int = RESOLUTION,
-                    reducer: str | None = None) -> Surface:
-    """Evaluate `output` of controller or system `name` as T1 and as IT2 on a grid.
+                    reducer: str | None = None, kinds: Sequence[str] | None = None) -> Surface:
+    """Evaluate `output` of controller or system `name` as T1 and / or IT2 on a grid.
 
     Args:
         document: a checked document.
@@ -193,15 +195,17 @@ def compute_surface(document: Document, name: str | None, output: str, *, inputs
         fix: values of the other inputs (default: the middle of their universe).
         fou_scale, reducer: passed to `fuzzyrules.compile` for the IT2 evaluator.
         resolution: grid points per plotted axis.
+        kinds: ("t1",), ("it2",) or both; None: both where the IT2 evaluator compiles, else T1 only (a
+            controller with linear consequents or an activation method is T1 only).
 
     Raises:
-        CompileError: unknown names, bad options; EvaluationError when no rule fires anywhere on the grid.
+        CompileError: unknown names, bad options, IT2 asked of a T1-only controller; EvaluationError when
+        no rule fires anywhere on the grid.
     """
     entity = find_entity(document, name, has=output)
     ranges = input_ranges(document, entity)
     axes, fixed = _check_options(entity, output, inputs, fix, resolution, ranges)
-    t1 = compile_evaluator(document, entity.name, "t1", fou_scale=fou_scale)
-    it2 = compile_evaluator(document, entity.name, "it2", fou_scale=fou_scale, reducer=reducer)
+    evaluators, notes = _evaluators(document, entity.name, kinds, fou_scale, reducer)
     grid = tuple(np.linspace(*ranges[v.name], int(resolution)) for v in axes)
     mesh = np.meshgrid(*grid) if len(axes) == 2 else [grid[0]]
     shape = mesh[0].shape
@@ -209,25 +213,56 @@ def compute_surface(document: Document, name: str | None, output: str, *, inputs
     points = {v.name: m.reshape(n) for v, m in zip(axes, mesh)}
     points.update({k: np.full(n, v) for k, v in fixed.items()})
 
-    (y1,) = _masked(lambda p: (t1.evaluate(p)[output],), points, n)
-    lo = hi = None
-    if hasattr(it2, "evaluate_interval"):
+    y1 = y2 = lo = hi = None
+    if "t1" in evaluators:
+        t1 = evaluators["t1"]
+        (y1,) = _masked(lambda p: (t1.evaluate(p)[output],), points, n)
+    it2 = evaluators.get("it2")
+    if it2 is not None and hasattr(it2, "evaluate_interval"):
         def interval(p):
             out, (a, b) = it2.evaluate(p)[output], it2.evaluate_interval(p)[output]
             return out, a, b
         y2, lo, hi = _masked(interval, points, n)
         lo, hi = lo.reshape(shape), hi.reshape(shape)
-    else:
+    elif it2 is not None:
         (y2,) = _masked(lambda p: (it2.evaluate(p)[output],), points, n)
-    notes = []
-    if np.isnan(y1).any() or np.isnan(y2).any():
+    if any(y is not None and np.isnan(y).any() for y in (y1, y2)):
         notes.append("grey: no rule fires")
-    has_interval = _has_interval(it2)
-    if not has_interval:
+    has_interval = it2 is not None and _has_interval(it2)
+    if it2 is not None and not has_interval:
         notes.append("no footprint: IT2 = T1" if fou_scale > 0 else "fou_scale 0: IT2 = T1")
+    reshaped = [y.reshape(shape) if y is not None else None for y in (y1, y2)]
     return Surface(entity.name, entity.kind, output, _output_unit(document, entity, output), axes, grid, fixed,
-                   y1.reshape(shape), y2.reshape(shape), lo, hi, float(fou_scale),
-                   getattr(it2, "reducer", None) if reducer is None else reducer, has_interval, tuple(notes))
+                   *reshaped, lo, hi, float(fou_scale),
+                   (getattr(it2, "reducer", None) if reducer is None else reducer) if it2 is not None else None,
+                   has_interval, tuple(notes), tuple(evaluators))
+
+
+def _evaluators(document: Document, name: str, kinds: Sequence[str] | None, fou_scale: float,
+                reducer: str | None) -> tuple[dict[str, object], list[str]]:
+    """The evaluators of `kinds` by kind, and notes for the title (why IT2 is absent by default)."""
+    if kinds is not None and (not kinds or set(kinds) - {"t1", "it2"}):
+        raise CompileError([error(f"surface kinds are t1 and / or it2, got {', '.join(kinds) or 'none'}")])
+    notes: list[str] = []
+    if kinds is None:
+        kinds = ("t1", "it2") if _it2_applies(document, name) else ("t1",)
+        if kinds == ("t1",):
+            notes.append("T1 only: IT2 does not apply to this controller")
+    out = {kind: compile_evaluator(document, name, kind, fou_scale=fou_scale,
+                                   **({"reducer": reducer} if kind == "it2" else {}))
+           for kind in ("t1", "it2") if kind in kinds}
+    return out, notes
+
+
+def _it2_applies(document: Document, name: str) -> bool:
+    """Whether IT2 evaluates the controller (or every controller of the system) `name`: not when it uses
+    what only the T1 general path does (linear / formula consequents, activation methods, ...)."""
+    from fuzzyrules.compile.general import general_features
+
+    entity = document.find(name)
+    definitions = [entity] if entity.kind == "controller" else [
+        document.find(i.controller.name) for i in entity.instances()]
+    return not any(d is not None and d.kind == "controller" and general_features(d) for d in definitions)
 
 
 def _has_interval(ev) -> bool:
@@ -279,66 +314,89 @@ def _title(s: Surface) -> str:
     return ",  ".join(parts[:1]) + "   (" + "; ".join(parts[1:]) + ")"
 
 
+def _panels(s: Surface) -> list[tuple[str, str, np.ndarray]]:
+    """(kind, title, values) of each panel: T1, IT2 and IT2 - T1, those computed."""
+    panels = []
+    if s.t1 is not None:
+        panels.append(("t1", f"T1 {s.output}", s.t1))
+    if s.it2 is not None:
+        panels.append(("it2", f"IT2 {s.output} (fou_scale = {s.fou_scale:g})", s.it2))
+    if s.diff is not None:
+        panels.append(("diff", f"IT2 − T1 ({s.output})", s.diff))
+    return panels
+
+
 def surface_figure_from(s: Surface) -> Figure:
     """Draw a computed `Surface` (see `surface_figure`)."""
-    fig = Figure(figsize=SURFACE_SIZE, dpi=DPI, layout="constrained")
-    axs = fig.subplots(1, 3)
+    panels = _panels(s)
+    width = SURFACE_SIZE[0] * len(panels) / 3 + (0.6 if len(panels) == 1 else 0.0)
+    fig = Figure(figsize=(width, SURFACE_SIZE[1]), dpi=DPI, layout="constrained")
+    axs = list(np.atleast_1d(fig.subplots(1, len(panels))))
     unit = f" [{s.unit}]" if s.unit else ""
-    titles = (f"T1 {s.output}", f"IT2 {s.output} (fou_scale = {s.fou_scale:g})", f"IT2 − T1 ({s.output})")
+    values = [(ax, z) for ax, (kind, _, z) in zip(axs, panels) if kind != "diff"]
     if len(s.axes) == 2:
         x, y = s.grid
-        vmin, vmax = _range(s.t1, s.it2)
-        norm = Normalize(vmin, vmax)
+        norm = Normalize(*_range(*(z for _, z in values)))
         cmap = colormaps["viridis"].with_extremes(bad="0.85")
-        for ax, z in zip(axs[:2], (s.t1, s.it2)):
+        for ax, z in values:
             mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), shading=_shading(z), cmap=cmap, norm=norm,
                                  rasterized=True)
             _contours(ax, x, y, z, norm)
-        fig.colorbar(mesh, ax=list(axs[:2]), label=f"{s.output}{unit}", fraction=0.05, pad=0.02)
+        fig.colorbar(mesh, ax=[ax for ax, _ in values], label=f"{s.output}{unit}", fraction=0.05, pad=0.02)
         d = s.diff
-        m = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else 0.0
-        m = m if m > 0 else 1.0
-        dnorm = Normalize(-m, m)
-        dmesh = axs[2].pcolormesh(x, y, np.ma.masked_invalid(d), shading=_shading(d),
-                                  cmap=colormaps["RdBu_r"].with_extremes(bad="0.85"), norm=dnorm, rasterized=True)
-        fig.colorbar(dmesh, ax=axs[2], label=f"IT2 − T1{unit}", fraction=0.05, pad=0.02)
-        for ax, title in zip(axs, titles):
+        if d is not None:
+            m = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else 0.0
+            m = m if m > 0 else 1.0
+            dmesh = axs[-1].pcolormesh(x, y, np.ma.masked_invalid(d), shading=_shading(d),
+                                       cmap=colormaps["RdBu_r"].with_extremes(bad="0.85"), norm=Normalize(-m, m),
+                                       rasterized=True)
+            fig.colorbar(dmesh, ax=axs[-1], label=f"IT2 − T1{unit}", fraction=0.05, pad=0.02)
+        for ax, (_, title, _) in zip(axs, panels):
             ax.set_xlabel(axis_label(s.axes[0]))
             ax.set_ylabel(axis_label(s.axes[1]))
             ax.set_title(title, fontsize=11)
     else:
         (x,) = s.grid
-        axs[0].plot(x, s.t1, color="C0", linewidth=1.8, label="T1")
-        if s.it2_lo is not None:
-            axs[1].fill_between(x, s.it2_lo, s.it2_hi, color="C1", alpha=0.3, linewidth=0, label="[y_l, y_r]")
-        axs[1].plot(x, s.it2, color="C1", linewidth=1.8, label="IT2 (y_l + y_r) / 2")
-        axs[1].plot(x, s.t1, color="C0", linewidth=0.9, linestyle="--", label="T1")
+        by_kind = dict(zip((k for k, _, _ in panels), axs))
+        if "t1" in by_kind:
+            by_kind["t1"].plot(x, s.t1, color="C0", linewidth=1.8, label="T1")
+        if "it2" in by_kind:
+            ax = by_kind["it2"]
+            if s.it2_lo is not None:
+                ax.fill_between(x, s.it2_lo, s.it2_hi, color="C1", alpha=0.3, linewidth=0, label="[y_l, y_r]")
+            ax.plot(x, s.it2, color="C1", linewidth=1.8, label="IT2 (y_l + y_r) / 2")
+            if s.t1 is not None:
+                ax.plot(x, s.t1, color="C0", linewidth=0.9, linestyle="--", label="T1")
+            ax.legend(fontsize=9, loc="best")
         lo, hi = _range(s.t1, s.it2, s.it2_lo, s.it2_hi)
         pad = 0.05 * (hi - lo)
-        for ax in axs[:2]:
+        for ax, _ in values:
             ax.set_ylim(lo - pad, hi + pad)
             ax.set_ylabel(f"{s.output}{unit}")
-        axs[1].legend(fontsize=9, loc="best")
-        axs[2].axhline(0.0, color="0.5", linewidth=0.8)
-        axs[2].plot(x, s.diff, color="C3", linewidth=1.8, label="IT2 − T1")
-        axs[2].set_ylabel(f"IT2 − T1{unit}")
-        for ax, title in zip(axs, titles):
+        if "diff" in by_kind:
+            ax = by_kind["diff"]
+            ax.axhline(0.0, color="0.5", linewidth=0.8)
+            ax.plot(x, s.diff, color="C3", linewidth=1.8, label="IT2 − T1")
+            ax.set_ylabel(f"IT2 − T1{unit}")
+        for ax, (_, title, _) in zip(axs, panels):
             ax.set_xlabel(axis_label(s.axes[0]))
             ax.set_xlim(x[0], x[-1])
             ax.set_title(title, fontsize=11)
             ax.grid(True, color="0.88", linewidth=0.6)
-    fig.suptitle(_title(s), fontsize=12)
+    title = _title(s) if len(panels) > 1 else _title(s).replace("   (", "\n(", 1)  # one panel: narrow
+    fig.suptitle(title, fontsize=12 if len(panels) > 1 else 10)
     return fig
 
 
 def surface_figure(document: Document, name: str | None, output: str, *, inputs: Sequence[str] | None = None,
                    fix: Mapping[str, float] | None = None, fou_scale: float = 1.0, resolution: int = RESOLUTION,
-                   reducer: str | None = None) -> Figure:
-    """The control surface of `output`: T1 | IT2 (shared colour scale) | IT2 - T1, side by side.
+                   reducer: str | None = None, kinds: Sequence[str] | None = None) -> Figure:
+    """The control surface of `output`: T1 | IT2 (shared colour scale) | IT2 - T1, side by side (only the
+    panels of `kinds`, and the difference when both are computed).
 
     Two plotted inputs give colour maps on a `resolution` x `resolution` grid with contour lines; one gives
     line plots (IT2 with its [y_l, y_r] band). Arguments as `compute_surface`.
     """
     s = compute_surface(document, name, output, inputs=inputs, fix=fix, fou_scale=fou_scale,
-                        resolution=resolution, reducer=reducer)
+                        resolution=resolution, reducer=reducer, kinds=kinds)
     return surface_figure_from(s)
