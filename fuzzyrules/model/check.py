@@ -13,6 +13,7 @@ from collections.abc import Callable
 from fuzzyrules.errors import Diagnostic, sort_diagnostics
 from fuzzyrules.model.check_controller import check_controller
 from fuzzyrules.model.check_system import check_system
+from fuzzyrules.model.check_units import check_units
 from fuzzyrules.model.document import Document
 from fuzzyrules.model.wording import Out, duplicates
 
@@ -25,6 +26,7 @@ def check(document: Document) -> list[Diagnostic]:
         _guard(out, lambda c=c: check_controller(c))
     for s in document.systems:
         _guard(out, lambda s=s: check_system(document, s))
+    _guard(out, lambda: check_units(document))
     return sort_diagnostics(out)
 
 
