@@ -32,8 +32,10 @@ def _read(path: Path) -> str:
     except FileNotFoundError:
         raise FuzzyRulesError([error(f"no such file: {path}", code="io")]) from None
     except UnicodeDecodeError as e:
-        raise FuzzyRulesError([error(f"file is not UTF-8 text: {path} ({e.reason} at byte {e.start})",
-                                     code="io")]) from None
+        from fuzzyrules.encoding import not_utf8
+
+        data = path.read_bytes()
+        raise FuzzyRulesError([not_utf8(data, e, path)], {str(path): data.decode("utf-8", "replace")}) from None
     except OSError as e:
         raise FuzzyRulesError([error(f"cannot read {path}: {e.strerror or e}", code="io")]) from None
     except ValueError as e:  # a NUL byte in the path

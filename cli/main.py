@@ -146,34 +146,6 @@ def _parse_inputs(pairs: list[str]) -> dict[str, float]:
     return values
 
 
-def _read_csv(path: Path) -> dict[str, np.ndarray]:
-    import csv
-    import io
-
-    import numpy as np
-
-    from fuzzyrules.errors import error
-
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise FuzzyRulesError([error(f"cannot read {path}: {e.strerror}")]) from None
-    rows = list(csv.reader(io.StringIO(text)))
-    if not rows:
-        raise FuzzyRulesError([error(f"{path} is empty: expected a header line of input names")])
-    header, body = [h.strip() for h in rows[0]], [r for r in rows[1:] if r]
-    columns: dict[str, list[float]] = {h: [] for h in header}
-    for number, row in enumerate(body, start=2):
-        if len(row) != len(header):
-            raise FuzzyRulesError([error(f"{path}:{number}: expected {len(header)} values, got {len(row)}")])
-        for h, cell in zip(header, row):
-            try:
-                columns[h].append(float(cell))
-            except ValueError:
-                raise FuzzyRulesError([error(f"{path}:{number}: '{cell}' in column '{h}' is not a number")]) from None
-    return {h: np.array(v) for h, v in columns.items()}
-
-
 @app.command("eval")
 def evaluate(
     file: Annotated[Path, typer.Argument(help="The .rules file.", show_default=False)],
@@ -204,12 +176,23 @@ def evaluate(
     if (csv_path is None) == (not inputs):
         raise typer.BadParameter("give either --input NAME=VALUE (one point) or --csv FILE (a batch)")
     point = _parse_inputs(inputs or [])
+    from fuzzyrules_cli import batch
+
+    lines = None
     try:
         document = fuzzyrules.load(shipped.rules_file(file))
         ev = fuzzyrules.compile(document, controller, kind.value, reducer=reducer.value if reducer else None,
                                 fou_scale=fou_scale, clamp=clamp)
-        values = _read_csv(csv_path) if csv_path is not None else point
-        outputs = ev.evaluate(values)
+        values, lines = batch.read_csv(csv_path) if csv_path is not None else (point, None)
+        clamped = batch.clamp_warnings(ev, values, lines) if clamp else []
+        for warning in clamped:  # stderr: stdout stays the results
+            print(f"fuzzy: warning: {warning}", file=sys.stderr)
+        try:
+            outputs = ev.evaluate(values)
+        except FuzzyRulesError as e:
+            if lines is None or not isinstance(e, fuzzyrules.EvaluationError):
+                raise
+            raise batch.failing_rows(ev, values, lines, csv_path, e) from None
         bounds = ev.evaluate_interval(values) if kind is Kind.it2 and hasattr(ev, "evaluate_interval") else {}
         traces = ev.explain(point) if explain and csv_path is None else None
     except FuzzyRulesError as e:
@@ -220,7 +203,9 @@ def evaluate(
     result = {k: float(v) for k, v in outputs.items()}
     interval = {k: [float(lo), float(hi)] for k, (lo, hi) in bounds.items()}
     if fmt is Format.json:
-        print(json.dumps({"inputs": point, "outputs": result, **({"intervals": interval} if interval else {})}))
+        print(json.dumps({"entity": ev.name, "type": kind.value, "inputs": point, "outputs": result,
+                          **({"intervals": interval} if interval else {}), "units": _units(document, ev),
+                          "clamped": clamped}))
         return
     if traces is not None:
         for title, trace in (traces.items() if isinstance(traces, dict) else [(None, traces)]):
@@ -228,6 +213,20 @@ def evaluate(
     for name, y in result.items():
         extra = f"  [y_l, y_r] = [{interval[name][0]:.6g}, {interval[name][1]:.6g}]" if name in interval else ""
         console.print(escape(f"{name} = {y:.6g}{extra}"), highlight=False)
+
+
+def _units(document, ev) -> dict[str, str | None]:
+    """The unit of each input and output of the evaluated controller or system (None: unitless)."""
+    entity = document.find(ev.name)
+    out = {v.name: v.unit for v in entity.inputs}
+    if entity.kind == "controller":
+        return out | {v.name: v.unit for v in entity.outputs}
+    controllers = {i.name.name: document.find(i.controller.name) for i in entity.instances()}
+    for o in entity.outputs:
+        src = o.source
+        port = controllers[src.instance].variable(src.port) if src.instance in controllers else None
+        out[o.name.name] = port.unit if port is not None else out.get(src.port)
+    return out
 
 
 def _write_batch(values, outputs, bounds, out: Path | None, fmt: Format) -> None:

@@ -48,7 +48,9 @@ def _read_text(path: Path) -> tuple[str | None, Diagnostic | None]:
     except FileNotFoundError:
         return None, error(f"no such file: {path}", None, code="io")
     except UnicodeDecodeError as e:
-        return None, error(f"file is not UTF-8 text: {path} ({e.reason} at byte {e.start})", None, code="io")
+        from fuzzyrules.encoding import not_utf8  # located by line and column
+
+        return None, not_utf8(path.read_bytes(), e, path)
     except OSError as e:
         return None, error(f"cannot read {path}: {e.strerror or e}", None, code="io")
     except ValueError as e:  # a NUL byte in the path
@@ -98,8 +100,9 @@ def read_text(text: str, path: str = "<text>", *, check: bool = True, _stack: tu
 def read(path: str | Path, *, check: bool = True) -> Loaded:
     """Read a `.rules` file; never raises for problems in the file (they are diagnostics)."""
     text, problem = _read_text(Path(path))
-    if problem is not None:
-        return Loaded(None, [problem], {})
+    if problem is not None:  # a located problem (bad encoding) shows its line, decoded with U+FFFD
+        shown = {problem.span.path: Path(path).read_bytes().decode("utf-8", "replace")} if problem.span else {}
+        return Loaded(None, [problem], shown)
     return read_text(text, str(path), check=check)
 
 

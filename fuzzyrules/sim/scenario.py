@@ -17,7 +17,7 @@ from pydantic import (
 )
 
 from fuzzyrules import shipped
-from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error
+from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error, sort_diagnostics
 from fuzzyrules.robot.world import World as RobotWorld
 from fuzzyrules.robot.world import Worlds, clearance
 
@@ -402,8 +402,10 @@ def loads_scenario(text: str, path: str = "<scenario>") -> Scenario:
     data.setdefault("name", Path(path).stem)
     try:
         scenario = Scenario.model_validate({**data, "source": path})
-    except ValidationError as e:
-        raise ScenarioError(_diagnostics(e, text, path), {path: text}) from None
+    except ValidationError as e:  # with the start check of the sections that are valid: all problems at once
+        found = _diagnostics(e, text, path) + _partial_start_problems(data, text, path)
+        raise ScenarioError(sort_diagnostics(found),
+                            {path: text}) from None
     problems = [error(f"rules.{which}: {problem}", _where(text, path, ("rules", which)),
                       "a path is relative to the scenario file, or names a shipped file (fuzzy scenario --list)",
                       "scenario")
@@ -423,6 +425,15 @@ def _rules_problem(s: Scenario, which: Literal["attraction", "avoidance"]) -> st
     except (OSError, ValueError, RuntimeError) as e:  # a NUL byte, a name too long, a symlink loop
         return f"not a usable path: {getattr(s.rules, which)!r} ({e})"
     return f"no such file: {' nor '.join(map(str, candidates))}"
+
+
+def _partial_start_problems(data: dict, text: str, path: str) -> list[Diagnostic]:
+    """The start check when other sections are invalid but [robot] and [world] are valid (else nothing)."""
+    try:
+        robot, world = Robot.model_validate(data.get("robot", {})), World.model_validate(data.get("world", {}))
+    except (ValidationError, TypeError, ValueError):
+        return []
+    return _start_problems(Scenario.model_construct(robot=robot, world=world), text, path)
 
 
 def _start_problems(s: Scenario, text: str, path: str) -> list[Diagnostic]:
@@ -448,7 +459,12 @@ def load_scenario(path: str | Path) -> Scenario:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ScenarioError([error(f"no such scenario file: {p}")]) from None
-    except (OSError, UnicodeDecodeError) as e:
+    except UnicodeDecodeError as e:
+        from fuzzyrules.encoding import not_utf8
+
+        data = p.read_bytes()
+        raise ScenarioError([not_utf8(data, e, p)], {str(p): data.decode("utf-8", "replace")}) from None
+    except OSError as e:
         raise ScenarioError([error(f"cannot read {p}: {e}")]) from None
     return loads_scenario(text, str(p))
 

@@ -182,6 +182,7 @@ def test_installed_console_script_never_shows_a_traceback(tmp_path):
 def test_eval_clamps_by_default_and_refuses_with_no_clamp():
     clamped = run("eval", TIPPER, "-i", "service=12", "-i", "food=1", "--format", "json")
     at_bound = run("eval", TIPPER, "-i", "service=10", "-i", "food=1", "--format", "json")
-    assert json.loads(clamped.output)["outputs"] == json.loads(at_bound.output)["outputs"]
+    assert json.loads(clamped.stdout)["outputs"] == json.loads(at_bound.stdout)["outputs"]
+    assert "clamped to 10" in clamped.stderr  # said, not silent
     refused = run("eval", TIPPER, "-i", "service=12", "-i", "food=1", "--no-clamp")
     assert refused.exit_code == 1 and "outside its universe [0, 10]" in refused.output
