@@ -80,12 +80,7 @@ def summary(console: Console, document: Document) -> None:
                 where = f" where {render_expr(source.condition)}" if source.condition is not None else ""
                 console.print(f"  table {escape(source.row_variable.name)} x {escape(source.column_variable.name)}"
                               f"{escape(where)} -> {escape(outs)}", highlight=False, soft_wrap=True)
-                table = Table()
-                for head in grid[0]:
-                    table.add_column(escape(head), justify="center")
-                for row in grid[1:]:
-                    table.add_row(*(escape(x) for x in row))
-                console.print(table)
+                console.print(_grid_table(grid, console.width))
             else:
                 for r in source.rules:
                     console.print(f"  {escape(render_rule(r))}", highlight=False)
@@ -102,6 +97,26 @@ def summary(console: Console, document: Document) -> None:
         for o in s.outputs:
             outs.add(f"{escape(o.name.name)} <- {escape(str(o.source))}")
         console.print(tree)
+
+
+def _grid_table(grid: list[list[str]], width: int) -> Table:
+    """A rule table that fits `width` columns: as written, else transposed (rows <-> columns) if that fits,
+    else with cells folded onto several lines (never cut to `…`)."""
+    def needed(g: list[list[str]]) -> int:  # rich's heavy box: 1 + per column (2 padding + 1 rule)
+        return 1 + sum(3 + max(len(row[j]) for row in g) for j in range(len(g[0])))
+
+    if needed(grid) > width:
+        rows, columns = (x.strip() for x in grid[0][0].split("\\", 1)) if "\\" in grid[0][0] else ("", "")
+        flipped = [list(col) for col in zip(*grid)]
+        flipped[0][0] = f"{columns} \\ {rows}" if rows else grid[0][0]
+        if needed(flipped) < needed(grid):
+            grid = flipped
+    table = Table()
+    for head in grid[0]:
+        table.add_column(escape(head), justify="center", overflow="fold")
+    for row in grid[1:]:
+        table.add_row(*(escape(x) for x in row))
+    return table
 
 
 def explanation(console: Console, e: Explanation, title: str | None = None) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import re
 from enum import Enum
@@ -84,6 +85,16 @@ def _progress(console: Console, label: str):
                     TimeRemainingColumn(), console=console, transient=True)
 
 
+@contextlib.contextmanager
+def _frames_progress(console: Console):
+    """A progress bar of GIF frames: (bar, task) for `bar.update(task, completed=, total=)`."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    with Progress(TextColumn("[bold]animating"), BarColumn(), MofNCompleteColumn(), TextColumn("frames"),
+                  TimeRemainingColumn(), console=console, transient=True) as bar:
+        yield bar, bar.add_task("gif", total=None)
+
+
 def trajectory_csv(result, index: int = 0) -> str:
     """The logged signals of one robot: time, pose, wheels, mode, target pose, IR estimates."""
     import csv
@@ -114,9 +125,12 @@ def _png(figure) -> bytes:
 def _summary(console: Console, metrics: dict, title: str) -> None:
     from rich.table import Table
 
-    table = Table("metric", "value", title=title, title_justify="left")
+    from fuzzyrules.sim.metrics import UNITS
+
+    table = Table("metric", "value", "unit", title=title, title_justify="left")
     for key, value in metrics.items():
-        table.add_row(key, f"{value:.2f}" if isinstance(value, float) else str(value))
+        unit = UNITS.get(key, "") if isinstance(value, (int, float)) and not isinstance(value, bool) else ""
+        table.add_row(key, f"{value:.2f}" if isinstance(value, float) else str(value), "" if unit == "count" else unit)
     console.print(table)
 
 
@@ -160,20 +174,26 @@ def register(app: typer.Typer) -> None:
         except FuzzyRulesError as e:
             _fail(console, e)
         from fuzzyrules.plot.trajectory import save_gif, trajectory_figure
+        from fuzzyrules.sim.metrics import UNITS
+
+        def units_of(m: dict) -> dict:
+            return {k: UNITS[k] for k in m if k in UNITS}
 
         folder = out or Path("out") / f"{_safe(s.name)}-{kind.value}-s{seed}"
         metrics = result.metrics[0]
         # everything is rendered before the first file is written, and the files are renamed into place
         # together with Ctrl-C held: an interruption leaves all of them or none
         files = {folder / "trajectory.csv": trajectory_csv(result),
-                 folder / "metrics.json": json.dumps(metrics, indent=2) + "\n",
+                 folder / "metrics.json": json.dumps({**metrics, "units": units_of(metrics)}, indent=2) + "\n",
                  folder / "trajectory.png": _png(trajectory_figure(result, s, 0))}
         animation = {}
         try:
             if gif:
                 animation[folder / "trajectory.gif"] = temporary_beside(folder / "trajectory.gif", ".gif")
                 ready("animating")
-                save_gif(result, s, 0, animation[folder / "trajectory.gif"])
+                with _frames_progress(console) as (bar, task):
+                    save_gif(result, s, 0, animation[folder / "trajectory.gif"],
+                             progress=lambda done, total: bar.update(task, completed=done, total=total))
             write_files(files, animation)
         except OSError as e:
             _fail(console, FuzzyRulesError([error(f"cannot write {folder}: {e.strerror or e}")]))

@@ -27,7 +27,6 @@ from contextlib import suppress
 from pathlib import Path
 
 import numpy as np
-from matplotlib import animation
 from matplotlib.collections import LineCollection
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
@@ -35,6 +34,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Polygon, Rectangle
 from matplotlib.transforms import offset_copy
 
+from fuzzyrules.plot.animation import write_gif
 from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, MODES, TRACK, SimResult
 from fuzzyrules.sim.scenario import Scenario
 
@@ -445,12 +445,13 @@ def gif_frames(length: int, every: int, max_frames: int = GIF_MAX_FRAMES) -> np.
 
 
 def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: float = 20,
-             every: int = 2) -> Path:
+             every: int = 2, progress=None) -> Path:
     """Animate robot `index`: its body and heading, the target, and the trail coloured by mode.
 
     One frame every `every` controller ticks (subsampled further to at most `GIF_MAX_FRAMES` frames), played
-    at `fps` frames per second, written with matplotlib's Pillow writer to a temporary file beside `path`
-    and then renamed over it: `path` is either the complete GIF or untouched, never partial.
+    at `fps` frames per second, drawn by blitting (`fuzzyrules.plot.animation`) to a temporary file beside
+    `path` and then renamed over it: `path` is either the complete GIF or untouched, never partial.
+    `progress` is called with (frames done, frames).
 
     Returns:
         `path` as a Path.
@@ -494,10 +495,16 @@ def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: fl
     segments = np.stack([run.pose[:-1, :2], run.pose[1:, :2]], axis=1)
     colors = np.array([to_rgba(_color(m)) for m in run.mode[:-1]]).reshape(-1, 4)
 
+    def grow(previous: int, k: int) -> list:
+        """The trail's segments since the last frame, drawn into the background once."""
+        if k <= previous:
+            return []
+        trail.set_segments(segments[previous:k])
+        trail.set_color(colors[previous:k])
+        return [trail]
+
     def draw(k: int) -> None:
         x, y, th = run.pose[k]
-        trail.set_segments(segments[:k])
-        trail.set_color(colors[:k] if k else "none")
         mode = int(run.mode[k])
         color = _color(mode if mode in RUNNING else run.mode[k - 1] if k else mode)
         body.set_center((x, y))
@@ -514,12 +521,7 @@ def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: fl
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".gif", dir=path.parent)
     os.close(fd)
     try:
-        writer = animation.PillowWriter(fps=fps)
-        with writer.saving(fig, tmp, GIF_DPI):
-            for k in frames:
-                draw(int(k))
-                writer.grab_frame()
-        os.chmod(tmp, 0o644)
+        write_gif(fig, tmp, frames, draw, [body, heading, target, clock], grow=grow, fps=fps, progress=progress)
         os.replace(tmp, path)
     except BaseException:
         with suppress(OSError):

@@ -87,3 +87,10 @@ def compute_metrics(result: SimResult, path: np.ndarray, min_clearance: np.ndarr
             "epsilon": epsilon,
         })
     return out
+
+
+UNITS = {"path_total": "mm", "path_reactive": "mm", "path_deliberative": "mm", "time_to_track": "s",
+         "time_to_capture": "s", "capture_radius": "mm", "capture_dwell": "s", "time_to_finish": "s",
+         "time_of_collision": "s", "min_clearance": "mm", "tracking_rmse": "mm", "tracking_error_after_settle": "mm",
+         "final_distance": "mm", "epsilon": "mm", "mode_switches": "count", "seed": "count"}
+"""The unit of each numeric metric (metrics.json states them; the rest are names and booleans)."""

@@ -28,6 +28,7 @@ def test_simulate_writes_csv_metrics_and_figure(tmp_path):
     assert files == ["metrics.json", "trajectory.csv", "trajectory.png"]
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
     assert metrics["success"] and metrics["type"] == "t1" and metrics["scenario"] == "fig13_safe_circle"
+    assert metrics["units"]["path_total"] == "mm" and metrics["units"]["time_to_finish"] == "s"  # self-describing
     rows = list(csv.DictReader((tmp_path / "run" / "trajectory.csv").open()))
     assert rows[0]["mode"] == "attract" and {r["mode"] for r in rows} >= {"attract", "track"}
     assert float(rows[0]["x"]) == 0.0 and len(rows[0]) == 18

@@ -9,7 +9,6 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from matplotlib import animation
 from matplotlib.collections import LineCollection
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
@@ -287,20 +286,22 @@ def test_save_gif_writes_an_animated_gif(runs, fig14, tmp_path):
         save_gif(runs["t1"], fig14, 0, target, fps=0)
 
 
-@pytest.mark.parametrize("stage", ["finish", "grab_frame"])
+@pytest.mark.parametrize("stage", ["finish", "frame"])
 def test_a_failing_writer_leaves_no_partial_file(runs, fig14, tmp_path, monkeypatch, stage):
     def half_written(self, fp, *args, **kwargs):  # the file is opened and partly written, then the disk fails
         with open(fp, "wb") as f:
             f.write(b"GIF89a partial")
         raise OSError("disk full")
 
-    def broken_grab(self, **kwargs):
+    def broken_frame(self, *args, **kwargs):
         raise RuntimeError("renderer failed")
 
     if stage == "finish":
         monkeypatch.setattr(Image.Image, "save", half_written)
     else:
-        monkeypatch.setattr(animation.PillowWriter, "grab_frame", broken_grab)
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        monkeypatch.setattr(FigureCanvasAgg, "restore_region", broken_frame)  # fails while drawing a frame
     fresh, old = tmp_path / "new.gif", tmp_path / "old.gif"
     old.write_bytes(b"previous animation")
     for target in (fresh, old):
