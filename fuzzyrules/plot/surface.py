@@ -305,13 +305,14 @@ def _title(s: Surface) -> str:
     over = " × ".join(v.name for v in s.axes)
     unit = f" [{s.unit}]" if s.unit else ""
     fixed = ", ".join(f"{k} = {v:g}" for k, v in s.fixed.items())
-    parts = [f"{s.entity_kind} {s.entity}: output {s.output}{unit} over {over}", f"fou_scale = {s.fou_scale:g}"]
+    parts = [f"{s.entity_kind} {s.entity}: output {s.output}{unit} over {over}"]
+    parts += [f"fou_scale = {s.fou_scale:g}"] if s.it2 is not None else []  # T1 only: no footprint in play
     if s.reducer and s.interval:
         parts.append(f"reducer {s.reducer}")
     if fixed:
         parts.append(f"fixed {fixed}")
     parts += list(s.notes)
-    return ",  ".join(parts[:1]) + "   (" + "; ".join(parts[1:]) + ")"
+    return parts[0] + ("   (" + "; ".join(parts[1:]) + ")" if parts[1:] else "")
 
 
 def _panels(s: Surface) -> list[tuple[str, str, np.ndarray]]:
