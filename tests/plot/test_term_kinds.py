@@ -162,3 +162,26 @@ def test_every_warning_case_draws_or_reports(path):
             render(doc, target, resolution=3)
         except fuzzyrules.FuzzyRulesError as e:  # a located diagnostic, e.g. no rule fires on the grid
             assert e.diagnostics
+
+
+# Conformance engines with the term kinds of other tools (imported as `fuzzy import` does): the figures of
+# discrete, function, linear and constant terms, and of Tsukamoto and hybrid engines. The whole conformance
+# folder (82 engines) plots too, but takes minutes on 2 cores: these cover its term kinds.
+IMPORTED = ["terms/discrete.fll", "terms/function.fll", "terms/linear.fll", "tsukamoto/tsukamoto.fll",
+            "hybrid/tipper.fll"]
+
+
+@pytest.mark.parametrize("name", IMPORTED)
+def test_imported_engines_plot(name, tmp_path):
+    from fuzzyrules.interop.convert import import_text
+
+    from ..conftest import require_conformance
+
+    source = require_conformance() / "pyfuzzylite" / name
+    imported = import_text(source.read_text(), str(source))
+    assert imported.document is not None, imported.diagnostics
+    rules = tmp_path / f"{source.stem}.rules"
+    rules.write_text(imported.text)
+    result = run(rules, "--all", "--resolution", "3", "--out", tmp_path / "out")
+    assert result.exit_code == 0, result.output
+    assert len(list((tmp_path / "out").iterdir())) == len(plot_targets(fuzzyrules.load(rules)))
