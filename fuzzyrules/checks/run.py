@@ -1,4 +1,4 @@
-"""Cross-node checks of one document: names, rules, footprints, wiring and coverage -> diagnostics.
+"""Cross-node checks of one document: names, rules, footprints, wiring, units and coverage -> diagnostics.
 
 Problems local to one node (syntax, parameters of one shape) are reported while building the model; the
 checks find what needs several nodes at once (`controller`, `system`). Names defined in used documents
@@ -16,6 +16,7 @@ from collections.abc import Callable, Iterable
 
 from fuzzyrules.checks.controller import check_controller
 from fuzzyrules.checks.system import check_system
+from fuzzyrules.checks.units import check_units
 from fuzzyrules.errors import Diagnostic, sort_diagnostics
 from fuzzyrules.model.document import Document
 from fuzzyrules.model.wording import Out, duplicates
@@ -31,6 +32,7 @@ def check(document: Document) -> list[Diagnostic]:
         _guard(out, lambda c=c: check_controller(c))
     for s in document.systems:
         _guard(out, lambda s=s: check_system(document, s))
+    _guard(out, lambda: check_units(document))
     return sort_diagnostics(out)
 
 
