@@ -6,24 +6,17 @@ to both T1 and IT2. Parameter names match the kernels in `fuzzyrules.shapes`.
 
 from __future__ import annotations
 
-import math
-from typing import Annotated, ClassVar, Literal, Union
+from typing import Annotated, Literal, Union
 
-from pydantic import Field, field_validator
+from pydantic import Field, ValidationInfo, field_validator
 
 from fuzzyrules.model.base import Node, Ref, invariant
-from fuzzyrules.shapes import problem
-
-
-def _require_order(kind: str, names: str, values: list[float]) -> None:
-    if any(b < a for a, b in zip(values, values[1:])):
-        got = " ".join(f"{n}={v:g}" for n, v in zip(names.split(), values))
-        raise ValueError(f"{kind} parameters must satisfy {' <= '.join(names.split())}, got {got}")
+from fuzzyrules.shapes import parameter_problem, problem
 
 
 class _Shape(Node):
-    ORDERED: ClassVar[tuple[str, ...]] = ()
-    """Parameters that must be non-decreasing (triangle a <= b <= c, ...)."""
+    """A membership function's fields; `fuzzyrules.shapes` checks its parameters (`parameter_problem`,
+    `problem`: orderings, finiteness, widths), the model only the height every shape shares."""
 
     height: float = 1.0
 
@@ -34,19 +27,18 @@ class _Shape(Node):
             raise ValueError(f"height must lie in (0, 1], got {v:g}")
         return v
 
-    @invariant
-    def _check_order(self) -> None:
-        _require_order(self.kind, " ".join(self.ORDERED), [getattr(self, n) for n in self.ORDERED])
-
-    @invariant
-    def _finite(self) -> None:
-        bad = [f"{k}={v}" for k, v in self.params().items() if not math.isfinite(v)]
-        if bad:
-            raise ValueError(f"{self.kind} parameters must be finite numbers, got {', '.join(bad)}")
+    @field_validator("*")
+    @classmethod
+    def _parameter_rules(cls, v: object, info: ValidationInfo) -> object:
+        """A parameter wrong on its own (gaussian's sigma): reported beside the other fields' mistakes."""
+        message = parameter_problem(cls.model_fields["kind"].default, info.field_name, v)
+        if message is not None:
+            raise ValueError(message)
+        return v
 
     @invariant
     def _shape_rules(self) -> None:
-        """The shape's own check of its parameters, where `fuzzyrules.shapes` states one."""
+        """The parameters together, as `fuzzyrules.shapes` states their rules."""
         message = problem(self.kind, self.params())
         if message is not None:
             raise ValueError(message)
@@ -60,23 +52,19 @@ class Triangle(_Shape):
     """mu(x) = height * max(0, min((x - a)/(b - a), (c - x)/(c - b)))."""
 
     kind: Literal["triangle"] = "triangle"
-    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b", "c")
     a: float
     b: float
     c: float
-
 
 
 class Trapezoid(_Shape):
     """mu(x) = height * max(0, min((x - a)/(b - a), 1, (d - x)/(d - c)))."""
 
     kind: Literal["trapezoid"] = "trapezoid"
-    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b", "c", "d")
     a: float
     b: float
     c: float
     d: float
-
 
 
 class Gaussian(_Shape):
@@ -85,13 +73,6 @@ class Gaussian(_Shape):
     kind: Literal["gaussian"] = "gaussian"
     mean: float
     sigma: float
-
-    @field_validator("sigma")
-    @classmethod
-    def _sigma_positive(cls, v: float) -> float:
-        if v < 0:
-            raise ValueError(f"gaussian sigma must be >= 0, got {v:g}")
-        return v
 
 
 class Gaussian2(_Shape):
@@ -103,14 +84,6 @@ class Gaussian2(_Shape):
     mean2: float
     sigma2: float
 
-    @invariant
-    def _valid(self) -> None:
-        if self.sigma1 < 0 or self.sigma2 < 0:
-            raise ValueError(f"gaussian2 sigmas must be >= 0, got sigma1={self.sigma1:g} sigma2={self.sigma2:g}")
-        if self.mean1 > self.mean2 and self.sigma1 == 0 and self.sigma2 == 0:
-            raise ValueError(f"gaussian2 with mean1 > mean2 and both sigmas 0 is zero everywhere, "
-                             f"got mean1={self.mean1:g} mean2={self.mean2:g}")
-
 
 class Bell(_Shape):
     """Generalised bell: mu(x) = height / (1 + |(x - center)/width|^(2 slope))."""
@@ -119,11 +92,6 @@ class Bell(_Shape):
     center: float
     width: float
     slope: float
-
-    @invariant
-    def _valid(self) -> None:
-        if self.width < 0 or self.slope <= 0:
-            raise ValueError(f"bell needs width >= 0 and slope > 0, got width={self.width:g} slope={self.slope:g}")
 
 
 class Sigmoid(_Shape):
@@ -138,42 +106,34 @@ class ZShape(_Shape):
     """Spline-based Z shape (MATLAB zmf): 1 left of a, 0 right of b."""
 
     kind: Literal["zshape"] = "zshape"
-    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b")
     a: float
     b: float
-
 
 
 class SShape(_Shape):
     """Spline-based S shape (MATLAB smf): 0 left of a, 1 right of b."""
 
     kind: Literal["sshape"] = "sshape"
-    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b")
     a: float
     b: float
-
 
 
 class PiShape(_Shape):
     """MATLAB pimf: sshape(a, b) * zshape(c, d)."""
 
     kind: Literal["pishape"] = "pishape"
-    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b", "c", "d")
     a: float
     b: float
     c: float
     d: float
 
 
-
 class Rectangle(_Shape):
     """mu(x) = height on [a, b], 0 elsewhere."""
 
     kind: Literal["rectangle"] = "rectangle"
-    ORDERED: ClassVar[tuple[str, ...]] = ("a", "b")
     a: float
     b: float
-
 
 
 class Ramp(_Shape):
@@ -191,11 +151,6 @@ class Spike(_Shape):
     center: float
     width: float
 
-    @invariant
-    def _valid(self) -> None:
-        if self.width < 0:
-            raise ValueError(f"spike width must be >= 0, got {self.width:g}")
-
 
 class Cosine(_Shape):
     """fuzzylite Cosine: mu(x) = height * (1 + cos(2 pi (x - center) / width)) / 2 on |x - center| <= width/2."""
@@ -203,11 +158,6 @@ class Cosine(_Shape):
     kind: Literal["cosine"] = "cosine"
     center: float
     width: float
-
-    @invariant
-    def _valid(self) -> None:
-        if self.width < 0:
-            raise ValueError(f"cosine width must be >= 0, got {self.width:g}")
 
 
 class Concave(_Shape):
@@ -226,11 +176,6 @@ class Binary(_Shape):
     kind: Literal["binary"] = "binary"
     start: float
     direction: float
-
-    @invariant
-    def _valid(self) -> None:
-        if self.direction == self.start:
-            raise ValueError(f"binary direction must differ from start, got start = direction = {self.start:g}")
 
 
 class SigmoidDifference(_Shape):
@@ -265,7 +210,6 @@ class SemiEllipse(_Shape):
     """fuzzylite SemiEllipse: the upper half of the ellipse over [start, end], reaching 1 at the middle."""
 
     kind: Literal["semi_ellipse"] = "semi_ellipse"
-    ORDERED: ClassVar[tuple[str, ...]] = ("start", "end")
     start: float
     end: float
 
@@ -285,26 +229,10 @@ class Discrete(_Shape):
     kind: Literal["discrete"] = "discrete"
     points: tuple[tuple[float, float], ...]
 
-    @invariant
-    def _valid(self) -> None:
-        if len(self.points) < 1:
-            raise ValueError("discrete needs at least one point (x, mu)")
-        xs = [p[0] for p in self.points]
-        if any(b < a for a, b in zip(xs, xs[1:])):
-            raise ValueError("discrete points must be given in non-decreasing x")
-        bad = [f"({x:g}, {y:g})" for x, y in self.points if not 0.0 <= y <= 1.0]
-        if bad:
-            raise ValueError(f"discrete memberships must lie in [0, 1], got {', '.join(bad[:3])}")
-
     def params(self) -> dict[str, float]:
         """x and mu columns (the kernel's `xs`, `ys`) and the height."""
         return {"xs": tuple(p[0] for p in self.points), "ys": tuple(p[1] for p in self.points),
                 "height": self.height}
-
-    @invariant
-    def _finite(self) -> None:
-        if not all(math.isfinite(v) for p in self.points for v in p):
-            raise ValueError("discrete points must be finite numbers")
 
 
 class Constant(Node):

@@ -71,11 +71,11 @@ from fuzzyrules.shapes.curves import pishape, sigmoid, sigmoid_difference, sigmo
 from fuzzyrules.shapes.fuzzylite import arc, binary, concave, cosine, discrete, ramp, semi_ellipse, spike
 from fuzzyrules.shapes.gaussians import bell, gaussian, gaussian2
 from fuzzyrules.shapes.pyit2fls import elliptic
-from fuzzyrules.shapes.registry import KERNELS, PARAMETERS, SHAPES, bind, peak, problem, support
+from fuzzyrules.shapes.registry import KERNELS, PARAMETERS, SHAPES, bind, parameter_problem, peak, problem, support
 
 __all__ = [
     "EMPTY_SUPPORT", "KERNELS", "PARAMETERS", "SHAPES", "Shape", "arc", "bell", "bind", "binary", "concave",
-    "constant", "cosine", "discrete", "elliptic", "gaussian", "gaussian2", "peak", "pishape", "problem", "ramp",
-    "rectangle", "semi_ellipse", "sigmoid", "sigmoid_difference", "sigmoid_product", "spike", "sshape",
-    "support", "trapezoid", "triangle", "zshape",
+    "constant", "cosine", "discrete", "elliptic", "gaussian", "gaussian2", "parameter_problem", "peak", "pishape",
+    "problem", "ramp", "rectangle", "semi_ellipse", "sigmoid", "sigmoid_difference", "sigmoid_product", "spike",
+    "sshape", "support", "trapezoid", "triangle", "zshape",
 ]

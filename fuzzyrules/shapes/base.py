@@ -23,13 +23,18 @@ class Shape:
 
     kernel(x, **params) -> mu (vectorised, validates its parameters: ValueError); peak(p) and support(p)
     the exact, sampling-free maximiser and closed hull of {mu > 0}, given the bound parameters `p` (height
-    included); problem(p), if given, the model's check of a user's parameters: a message, or None.
+    included). The user's parameters, as the model checks them (`registry.problem`): `order` names the
+    parameters that must be non-decreasing (checked first), then every number must be finite, then
+    problem(p), if given, says what else is wrong (a message, or None); parameter(name, value), if given,
+    checks one parameter on its own (reported beside the other parameters' mistakes, before the rest).
     """
 
     kernel: Callable[..., np.ndarray]
     peak: Callable[[Params], float]
     support: Callable[[Params], tuple[float, float]]
     problem: Callable[[Params], str | None] | None = None
+    order: tuple[str, ...] = ()
+    parameter: Callable[[str, float], str | None] | None = None
 
 
 def no_peak(_p: Params) -> float:

@@ -102,9 +102,11 @@ def constant(x: ArrayLike, value: float) -> np.ndarray:
 
 
 SHAPES = {
-    "triangle": Shape(triangle, peak=lambda p: p["b"], support=lambda p: (p["a"], p["c"])),
-    "trapezoid": Shape(trapezoid, peak=lambda p: (p["b"] + p["c"]) / 2.0, support=lambda p: (p["a"], p["d"])),
-    "rectangle": Shape(rectangle, peak=lambda p: (p["a"] + p["b"]) / 2.0, support=lambda p: (p["a"], p["b"])),
+    "triangle": Shape(triangle, peak=lambda p: p["b"], support=lambda p: (p["a"], p["c"]), order=("a", "b", "c")),
+    "trapezoid": Shape(trapezoid, peak=lambda p: (p["b"] + p["c"]) / 2.0, support=lambda p: (p["a"], p["d"]),
+                       order=("a", "b", "c", "d")),
+    "rectangle": Shape(rectangle, peak=lambda p: (p["a"] + p["b"]) / 2.0, support=lambda p: (p["a"], p["b"]),
+                       order=("a", "b")),
     "constant": Shape(constant, peak=no_peak,
                       support=lambda p: everywhere(p) if p["value"] > 0.0 else EMPTY_SUPPORT),
 }

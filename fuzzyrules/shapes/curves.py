@@ -274,9 +274,10 @@ def _sigmoid_difference_support(p: Params) -> tuple[float, float]:
 
 SHAPES = {
     "sigmoid": Shape(sigmoid, peak=_sigmoid_peak, support=everywhere),
-    "zshape": Shape(zshape, peak=lambda p: -math.inf, support=lambda p: (-math.inf, p["b"])),
-    "sshape": Shape(sshape, peak=lambda p: math.inf, support=lambda p: (p["a"], math.inf)),
-    "pishape": Shape(pishape, peak=lambda p: (p["b"] + p["c"]) / 2.0, support=lambda p: (p["a"], p["d"])),
+    "zshape": Shape(zshape, peak=lambda p: -math.inf, support=lambda p: (-math.inf, p["b"]), order=("a", "b")),
+    "sshape": Shape(sshape, peak=lambda p: math.inf, support=lambda p: (p["a"], math.inf), order=("a", "b")),
+    "pishape": Shape(pishape, peak=lambda p: (p["b"] + p["c"]) / 2.0, support=lambda p: (p["a"], p["d"]),
+                     order=("a", "b", "c", "d")),
     "sigmoid_difference": Shape(sigmoid_difference, peak=lambda p: _sigmoid_difference_peak(*_pair(p)),
                                 support=_sigmoid_difference_support),
     "sigmoid_product": Shape(sigmoid_product, peak=lambda p: _sigmoid_product_peak(*_pair(p)),

@@ -4,6 +4,7 @@ ramp, spike, cosine, concave, binary, arc, semi_ellipse and discrete."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -355,16 +356,48 @@ def _concave_support(p: Params) -> tuple[float, float]:
 EDGES = {"ramp": ("start", "end"), "arc": ("start", "end"), "binary": ("start", "direction"),
          "concave": ("inflection", "end")}
 
+# ---------------------------------------------------------------- the user's parameters (the model's messages)
+
+
+def _width_problem(kind: str) -> Callable[[Params], str | None]:
+    """A width >= 0 (spike, cosine)."""
+    return lambda p: f"{kind} width must be >= 0, got {p['width']:g}" if p["width"] < 0 else None
+
+
+def _binary_problem(p: Params) -> str | None:
+    """A direction: `direction` must differ from `start`."""
+    if p["direction"] == p["start"]:
+        return f"binary direction must differ from start, got start = direction = {p['start']:g}"
+    return None
+
+
+def _discrete_problem(p: Params) -> str | None:
+    """Finite points, at least one, in non-decreasing x, with memberships in [0, 1]."""
+    xs, ys = p["xs"], p["ys"]
+    if not all(math.isfinite(v) for v in (*xs, *ys)):
+        return "discrete points must be finite numbers"
+    if len(xs) < 1:
+        return "discrete needs at least one point (x, mu)"
+    if any(b < a for a, b in zip(xs, xs[1:])):
+        return "discrete points must be given in non-decreasing x"
+    bad = [f"({x:g}, {y:g})" for x, y in zip(xs, ys) if not 0.0 <= y <= 1.0]
+    if bad:
+        return f"discrete memberships must lie in [0, 1], got {', '.join(bad[:3])}"
+    return None
+
+
 SHAPES = {
     "ramp": Shape(ramp, *_edge(*EDGES["ramp"])),
-    "spike": Shape(spike, peak=lambda p: p["center"], support=lambda p: _centred_support(p, inside=False)),
-    "cosine": Shape(cosine, peak=lambda p: p["center"], support=lambda p: _centred_support(p, inside=True)),
+    "spike": Shape(spike, peak=lambda p: p["center"], support=lambda p: _centred_support(p, inside=False),
+                   problem=_width_problem("spike")),
+    "cosine": Shape(cosine, peak=lambda p: p["center"], support=lambda p: _centred_support(p, inside=True),
+                    problem=_width_problem("cosine")),
     "concave": Shape(concave, peak=_concave_peak, support=_concave_support),
-    "binary": Shape(binary, *_edge(*EDGES["binary"])),
+    "binary": Shape(binary, *_edge(*EDGES["binary"]), problem=_binary_problem),
     "arc": Shape(arc, *_edge(*EDGES["arc"])),
     # the kernel's own centre: mu there is height
     "semi_ellipse": Shape(semi_ellipse, peak=lambda p: p["start"] + (p["end"] - p["start"]) / 2.0,
-                          support=lambda p: (p["start"], p["end"])),
+                          support=lambda p: (p["start"], p["end"]), order=("start", "end")),
     "discrete": Shape(discrete, peak=lambda p: _discrete_peak(p["xs"], p["ys"]),
-                      support=lambda p: _discrete_support(p["xs"], p["ys"])),
+                      support=lambda p: _discrete_support(p["xs"], p["ys"]), problem=_discrete_problem),
 }

@@ -129,10 +129,37 @@ def _gaussian2_support(p: Params) -> tuple[float, float]:
     return (-math.inf if p["sigma1"] > 0 else p["mean1"], math.inf if p["sigma2"] > 0 else p["mean2"])
 
 
+# ---------------------------------------------------------------- the user's parameters (the model's messages)
+
+
+def _gaussian_parameter(name: str, v: float) -> str | None:
+    """A negative sigma, on its own."""
+    return f"gaussian sigma must be >= 0, got {v:g}" if name == "sigma" and v < 0 else None
+
+
+def _gaussian2_problem(p: Params) -> str | None:
+    """Sigmas >= 0, and not identically zero (mean1 > mean2 with both sigmas 0)."""
+    if p["sigma1"] < 0 or p["sigma2"] < 0:
+        return f"gaussian2 sigmas must be >= 0, got sigma1={p['sigma1']:g} sigma2={p['sigma2']:g}"
+    if p["mean1"] > p["mean2"] and p["sigma1"] == 0 and p["sigma2"] == 0:
+        return (f"gaussian2 with mean1 > mean2 and both sigmas 0 is zero everywhere, "
+                f"got mean1={p['mean1']:g} mean2={p['mean2']:g}")
+    return None
+
+
+def _bell_problem(p: Params) -> str | None:
+    """A width >= 0 and a slope > 0."""
+    if p["width"] < 0 or p["slope"] <= 0:
+        return f"bell needs width >= 0 and slope > 0, got width={p['width']:g} slope={p['slope']:g}"
+    return None
+
+
 SHAPES = {
     "gaussian": Shape(gaussian, peak=lambda p: p["mean"],
-                      support=lambda p: everywhere(p) if p["sigma"] > 0 else (p["mean"], p["mean"])),
-    "gaussian2": Shape(gaussian2, peak=_gaussian2_peak, support=_gaussian2_support),
+                      support=lambda p: everywhere(p) if p["sigma"] > 0 else (p["mean"], p["mean"]),
+                      parameter=_gaussian_parameter),
+    "gaussian2": Shape(gaussian2, peak=_gaussian2_peak, support=_gaussian2_support, problem=_gaussian2_problem),
     "bell": Shape(bell, peak=lambda p: p["center"],
-                  support=lambda p: everywhere(p) if p["width"] > 0 else (p["center"], p["center"])),
+                  support=lambda p: everywhere(p) if p["width"] > 0 else (p["center"], p["center"]),
+                  problem=_bell_problem),
 }

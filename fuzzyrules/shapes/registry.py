@@ -7,6 +7,7 @@ family (or of a new module listed here); everything below derives from the table
 from __future__ import annotations
 
 import inspect
+import math
 from collections.abc import Callable, Mapping
 
 import numpy as np
@@ -82,9 +83,29 @@ def support(kind: str, params: Mapping[str, float]) -> tuple[float, float]:
 
 
 def problem(kind: str, params: Mapping[str, object]) -> str | None:
-    """The model's message for a user's invalid parameters of `kind`, from the shape's own `problem`, or None.
+    """The model's message for a user's invalid parameters of `kind` (a message, or None).
 
-    Shapes without their own `problem` are checked by their model class (ordering, finiteness, widths).
+    In this order, the first that fails: the shape's `order` (``triangle parameters must satisfy a <= b
+    <= c, got ...``), finiteness of every number (point columns are the shape's own `problem`'s), then the
+    shape's own `problem`. An unknown kind has no problem here (the model refuses it by name).
     """
     shape = SHAPES.get(kind)
-    return shape.problem(params) if shape is not None and shape.problem is not None else None
+    if shape is None:
+        return None
+    chain = [params[n] for n in shape.order]
+    if any(b < a for a, b in zip(chain, chain[1:])):
+        got = " ".join(f"{n}={v:g}" for n, v in zip(shape.order, chain))
+        return f"{kind} parameters must satisfy {' <= '.join(shape.order)}, got {got}"
+    bad = [f"{k}={v}" for k, v in params.items() if k not in _TUPLES and not math.isfinite(v)]
+    if bad:
+        return f"{kind} parameters must be finite numbers, got {', '.join(bad)}"
+    return shape.problem(params) if shape.problem is not None else None
+
+
+def parameter_problem(kind: str, name: str, value: object) -> str | None:
+    """The model's message for one parameter of `kind` that is wrong on its own (`Shape.parameter`), or None.
+
+    Such a mistake is reported beside the other parameters' (a bad height, say), before `problem` runs.
+    """
+    shape = SHAPES.get(kind)
+    return shape.parameter(name, value) if shape is not None and shape.parameter is not None else None
