@@ -6,7 +6,7 @@ to both T1 and IT2. Parameter names match the kernels in `fuzzyrules.shapes`.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal, Union, get_args
 
 from pydantic import Field, ValidationInfo, field_validator
 
@@ -286,11 +286,10 @@ Shape = Annotated[
 ]
 
 MEMBERSHIP_SHAPES: dict[str, type] = {
-    cls.model_fields["kind"].default: cls
-    for cls in (Triangle, Trapezoid, Gaussian, Gaussian2, Bell, Sigmoid, ZShape, SShape, PiShape, Rectangle, Ramp,
-                Spike, Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Elliptic, Discrete)
+    cls.model_fields["kind"].default: cls for cls in get_args(get_args(Shape)[0]) if issubclass(cls, _Shape)
 }
-"""DSL name -> shape class, for the membership functions a user may call by name."""
+"""DSL name -> shape class, for the membership functions a user may call by name (the union's `_Shape`s, in
+its order)."""
 
 VALUE_TERMS: dict[str, type] = {"linear": Linear, "formula": Formula}
 """DSL name -> consequent-value class (Takagi-Sugeno consequents that depend on the inputs)."""

@@ -24,7 +24,8 @@ Kernel conventions
 Parameters
     All parameters must be finite floats; ``height`` must be ``>= 0``; orderings such as
     ``a <= b <= c`` must hold; widths (``sigma``, ``width``) must be ``>= 0`` and ``bell``'s ``slope``
-    ``> 0``. A violation raises ``ValueError`` (a caller bug: the model layer reports user errors).
+    ``> 0``. A violation raises ``ValueError`` (a caller bug). A user's mistakes are the model's
+    diagnostics, whose messages each `Shape` entry's checks give (`registry.problem`).
     Parameters whose *differences* overflow float64 (e.g. ``a=-1e308, c=1e308``) are not supported.
 
 Special inputs (the same for every kernel)
@@ -60,9 +61,11 @@ Degenerate shapes (never nan, never a warning)
       0, ``ramp`` nan). ``concave`` with ``inflection == end``: a spike at ``end`` (as in fuzzylite).
       ``discrete`` with a repeated x is a vertical jump; at the jump the last of those points holds.
 
-Adding a shape: its kernel and a `Shape(kernel, peak, support, problem)` entry in its family's `SHAPES`
-(a new family module is listed in `registry`); the model's class in `fuzzyrules/model/terms.py` (fields
-only: `problem` checks the user's parameters); the grammar needs nothing (``NAME(args)``).
+Adding a shape: its kernel and a `Shape(kernel, peak, support, problem=, order=, parameter=)` entry in its
+family's `SHAPES` (a new family module is listed in `registry`): the entry holds the shape's maths and the
+model's checks of a user's parameters (`registry.problem`, `registry.parameter_problem`, their messages the
+diagnostics'); the model's class in `fuzzyrules/model/terms.py` holds fields only, listed in its `Shape`
+union; the grammar needs nothing (``NAME(args)``).
 """
 
 from fuzzyrules.shapes.base import EMPTY_SUPPORT, Shape

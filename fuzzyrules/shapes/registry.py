@@ -1,7 +1,8 @@
-"""The table of shapes: every kind's kernel, parameters, exact peak and support, by the model's `kind` names.
+"""The table of shapes: every kind's kernel, parameters, exact peak and support and the checks of a user's
+parameters, by the model's `kind` names.
 
-A new shape is one `Shape(kernel, peak, support[, problem])` entry in the `SHAPES` table of the module of its
-family (or of a new module listed here); everything below derives from the table.
+A new shape is one `Shape(kernel, peak, support[, problem, order, parameter])` entry in the `SHAPES` table of
+the module of its family (or of a new module listed here); everything below derives from the table.
 """
 
 from __future__ import annotations
