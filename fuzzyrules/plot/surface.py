@@ -257,7 +257,7 @@ def _evaluators(document: Document, name: str, kinds: Sequence[str] | None, fou_
 def _it2_applies(document: Document, name: str) -> bool:
     """Whether IT2 evaluates the controller (or every controller of the system) `name`: not when it uses
     what only the T1 general path does (linear / formula consequents, activation methods, ...)."""
-    from fuzzyrules.compile.general import general_features
+    from fuzzyrules.checks.features import general_features
 
     entity = document.find(name)
     definitions = [entity] if entity.kind == "controller" else [

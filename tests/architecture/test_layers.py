@@ -18,7 +18,7 @@ PACKAGE = Path(__file__).resolve().parents[2] / "fuzzyrules"
 # layers only, never one of its own layer or above. "fuzzyrules" is the package's face (its __init__.py).
 LAYERS = (
     ("errors", "suggest", "_cache", "shipped"),  # utilities: nothing of the project
-    ("_jit", "shapes", "units"),  # numba switch; the maths of membership functions and footprints; units (pint)
+    ("_jit", "shapes", "units", "encoding"),  # numba switch; maths of shapes and footprints; units; text decoding
     ("model",),  # the validated model (data)
     ("dsl", "checks"),  # text -> model; model -> diagnostics
     ("loader",),  # files -> checked documents
