@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import glob as globbing
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, Field, ValidationError, create_model, model_validator
 
 from fuzzyrules import shipped
-from fuzzyrules.errors import Diagnostic, FuzzyRulesError, error
+from fuzzyrules.errors import Diagnostic, FuzzyRulesError, error, sort_diagnostics
 from fuzzyrules.sim.families import FAMILIES
 from fuzzyrules.sim.limits import LIMITS
 from fuzzyrules.sim.scenario import (
@@ -166,12 +167,46 @@ def rules_paths(spec: Spec, variant: Variant) -> dict[str, Path]:
             if getattr(variant, which) is not None}
 
 
-def _semantic(spec: Spec, text: str, path: str) -> list[Diagnostic]:
-    """What pydantic cannot see: files that exist, names that refer to something."""
+def _strings(v) -> list[str]:
+    return [x for x in v if isinstance(x, str)] if isinstance(v, list) else []
+
+
+def _text(v) -> str | None:
+    return v if isinstance(v, str) else None
+
+
+def _table(v) -> dict:
+    return v if isinstance(v, dict) else {}
+
+
+def _partial(data: dict, path: str, wrong: list[tuple[str, ...]]) -> SimpleNamespace:
+    """What `_semantic` reads of a spec that failed validation, from its well-typed values only."""
+    scenarios = _table(data.get("scenarios"))
+    random = scenarios.get("random", [])
+    random = [r for r in _listed(random) if isinstance(r, dict)] if isinstance(random, (list, dict)) else []
+    variants = {name: SimpleNamespace(attraction=_text(_table(v).get("attraction")),
+                                      avoidance=_text(_table(v).get("avoidance")))
+                for name, v in _table(data.get("variants")).items()}
+    variants_ok = not any(w[:1] == ("variants",) for w in wrong)  # a baseline is judged against good variants
+    return SimpleNamespace(
+        scenarios=SimpleNamespace(files=_strings(scenarios.get("files", [])),
+                                  shipped=_strings(scenarios.get("shipped", [])),
+                                  globs=_strings(scenarios.get("globs", [])),
+                                  random=[SimpleNamespace(base=_text(r.get("base"))) for r in random]),
+        baseline=_text(data.get("baseline")) if variants_ok else None,
+        variants=variants, resolve=lambda given: (Path(path).parent / given).resolve())
+
+
+def _semantic(spec: Spec, text: str, path: str, *, with_locations: bool = False) -> list:
+    """What pydantic cannot see: files that exist, names that refer to something.
+
+    With `with_locations`, (diagnostic, key path) pairs, so that a caller can drop what another check found.
+    """
     out = []
 
     def problem(message: str, loc: tuple, hint: str | None = None) -> None:
-        out.append(error(message, _where(text, path, loc), hint, "spec"))
+        d = error(message, _where(text, path, loc), hint, "spec")
+        out.append((d, tuple(str(k) for k in loc)) if with_locations else d)
 
     for f in spec.scenarios.files:
         if not spec.resolve(f).is_file():
@@ -211,7 +246,12 @@ def loads_spec(text: str, path: str = "<spec>") -> Spec:
     try:
         spec = Spec.model_validate({**data, "source": path})
     except ValidationError as e:
-        raise SpecError(_diagnostics(e, text, path, README, "spec"), {path: text}) from None
+        # all problems at once: the files and names that were given well are checked too
+        wrong = [tuple(str(k) for k in err["loc"]) for err in e.errors()]
+        late = [d for d, loc in _semantic(_partial(data, path, wrong), text, path, with_locations=True)
+                if not any(loc[:len(w)] == w or w[:len(loc)] == loc for w in wrong)]
+        found = _diagnostics(e, text, path, README, "spec") + late
+        raise SpecError(sort_diagnostics(found), {path: text}) from None
     problems = _semantic(spec, text, path)
     if problems:
         raise SpecError(problems, {path: text})

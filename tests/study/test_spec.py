@@ -73,3 +73,18 @@ def test_an_override_that_breaks_a_scenario_is_refused_before_any_run(tmp_path):
     header = text.splitlines().index("[variants.t1]") + 2  # its control = { ... }
     assert [line for line, _ in found] == [header, header]  # one per scenario of the study
     assert "variants.t1: with scenario 'short': d_off must be >= d_on" in found[0][1]
+
+
+def test_a_wrong_value_and_a_missing_file_are_reported_together(tmp_path):
+    text = ('[scenarios]\nfiles = ["missing.toml"]\nshipped = ["fig99"]\n\n[seeds]\ncount = "many"\n\n'
+            '[variants.a]\ntype = "t1"\navoidance = "nowhere.rules"\n\n[variants.b]\ntype = "t3"\n')
+    found = problems(text, str(tmp_path / "spec.toml"))
+    assert [line for line, _ in found] == [2, 3, 6, 10, 13], found  # sorted by position, one each
+    assert "no such scenario file" in found[0][1] and "no shipped scenario 'fig99'" in found[1][1]
+    assert "seeds.count" in found[2][1] and "no such .rules file" in found[3][1] and "variants.b.type" in found[4][1]
+
+
+def test_a_value_given_badly_is_not_also_reported_as_missing(tmp_path):
+    # scenarios is not a table: pydantic says so, and "the study has no scenario" would only repeat it
+    found = problems('scenarios = 3\nbaseline = "a"\n\n[variants.a]\ntype = "t9"\n', str(tmp_path / "spec.toml"))
+    assert len(found) == 2 and all("no scenario" not in m and "no variant" not in m for _, m in found), found
