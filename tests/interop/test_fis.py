@@ -167,6 +167,10 @@ def test_sugeno_defaults_and_note() -> None:
     ("input x in [0, 1] { a = triangle(0, 0.5, 1) }\n rules { if x is seldom a then y is b }", "hedge 'seldom'"),
     ("input x in [0, 1] { a = triangle(0, 0.5, 1) }\n rules { and product if x is a then y is b }",
      "rules block sets its own t-norm"),
+    # no MATLAB or Octave name for the nilpotent minimum: these were an internal KeyError
+    ("and nilpotent\n input x in [0, 1] { a = triangle(0, 0.5, 1) }", "and 'nilpotent' has no MATLAB name"),
+    ("implication nilpotent\n input x in [0, 1] { a = triangle(0, 0.5, 1) }",
+     "implication 'nilpotent' has no MATLAB name"),
 ])
 def test_what_fis_cannot_say_is_refused(rules: str, words: str) -> None:
     text = ("controller c {\n defuzzify centroid(resolution: 101, sampling: inclusive)\n"

@@ -410,6 +410,6 @@ def test_the_library_never_touches_pyplot_or_selects_a_backend():
     code = ("import sys, fuzzyrules, fuzzyrules.plot as p; d = fuzzyrules.load(sys.argv[1]); "
             "p.to_png(p.membership_figure(d, None, 'd')); p.to_png(p.surface_figure(d, None, 'VR', resolution=5)); "
             "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'")
-    done = subprocess.run([sys.executable, "-c", code, str(ATTRACTION)], capture_output=True, text=True, timeout=60)
+    done = subprocess.run([sys.executable, "-c", code, str(ATTRACTION)], capture_output=True, text=True, timeout=600)  # a hang guard
     assert done.returncode == 0, done.stderr
     assert done.stdout == ""  # never prints

@@ -25,8 +25,8 @@ class FisWriter(Writer):
         self.check_settings(sugeno)
         lines = ["[System]", f"Name='{c.name}'", f"Type='{'sugeno' if sugeno else 'mamdani'}'", "Version=2.0",
                  f"NumInputs={len(c.inputs)}", f"NumOutputs={len(c.outputs)}", f"NumRules={len(rules)}",
-                 f"AndMethod='{T_OUT[s.t_norm]}'", f"OrMethod='{self.s_norm(s.s_norm, 'or')}'",
-                 f"ImpMethod='{'prod' if sugeno else T_OUT[s.implication]}'",
+                 f"AndMethod='{self.t_norm(s.t_norm, 'and')}'", f"OrMethod='{self.s_norm(s.s_norm, 'or')}'",
+                 f"ImpMethod='{'prod' if sugeno else self.t_norm(s.implication, 'implication')}'",
                  f"AggMethod='{'sum' if sugeno else self.s_norm(s.aggregation_or_default, 'aggregation')}'",
                  f"DefuzzMethod='{D_OUT.get(s.defuzzifier, s.defuzzifier)}'"]
         clamp_note(c, "MATLAB", self.out)
@@ -37,6 +37,12 @@ class FisWriter(Writer):
                 lines += [f"MF{j}='{t.name}':{self.mf(t, v, sugeno)}" for j, t in enumerate(v.terms, start=1)]
         lines += ["", "[Rules]"] + [self.rule(r) for r in rules]
         return "\n".join(lines) + "\n"
+
+    def t_norm(self, name: str, what: str) -> str:
+        if name not in T_OUT:  # the nilpotent minimum has no MATLAB or Octave name
+            self.refuse(f"{what} '{name}' has no MATLAB name", self.c.span)
+            return "min"
+        return T_OUT[name]
 
     def s_norm(self, name: str | None, what: str) -> str:
         if name not in S_OUT:
