@@ -197,16 +197,16 @@ def _partial(data: dict, path: str, wrong: list[tuple[str, ...]]) -> SimpleNames
         variants=variants, resolve=lambda given: (Path(path).parent / given).resolve())
 
 
-def _semantic(spec: Spec, text: str, path: str, *, with_locations: bool = False) -> list:
+def _semantic(spec: Spec, text: str, path: str) -> list[tuple[Diagnostic, tuple[str, ...]]]:
     """What pydantic cannot see: files that exist, names that refer to something.
 
-    With `with_locations`, (diagnostic, key path) pairs, so that a caller can drop what another check found.
+    (diagnostic, key path) pairs: the key paths let a caller drop what pydantic already reported.
     """
     out = []
 
     def problem(message: str, loc: tuple, hint: str | None = None) -> None:
         d = error(message, _where(text, path, loc), hint, "spec")
-        out.append((d, tuple(str(k) for k in loc)) if with_locations else d)
+        out.append((d, tuple(str(k) for k in loc)))
 
     for f in spec.scenarios.files:
         if not spec.resolve(f).is_file():
@@ -248,11 +248,11 @@ def loads_spec(text: str, path: str = "<spec>") -> Spec:
     except ValidationError as e:
         # all problems at once: the files and names that were given well are checked too
         wrong = [tuple(str(k) for k in err["loc"]) for err in e.errors()]
-        late = [d for d, loc in _semantic(_partial(data, path, wrong), text, path, with_locations=True)
+        late = [d for d, loc in _semantic(_partial(data, path, wrong), text, path)
                 if not any(loc[:len(w)] == w or w[:len(loc)] == loc for w in wrong)]
         found = _diagnostics(e, text, path, README, "spec") + late
         raise SpecError(sort_diagnostics(found), {path: text}) from None
-    problems = _semantic(spec, text, path)
+    problems = [d for d, _ in _semantic(spec, text, path)]
     if problems:
         raise SpecError(problems, {path: text})
     return spec
