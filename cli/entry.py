@@ -12,6 +12,10 @@ def main() -> None:
     one line, never a traceback. `main.main` then sets the handler that the commands run under.
     """
     signal.signal(signal.SIGINT, _interrupted_while_starting)
+    # numpy's OpenBLAS starts a thread per core when it is imported (about 50 ms of every command's start-up).
+    # Nothing here multiplies large matrices: the engine runs its own threads (FUZZYRULES_THREADS), so BLAS
+    # threads could only oversubscribe the cores. A value the user set is kept.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     if os.environ.get("FUZZYRULES_TEST_READY"):  # see files.ready: tests interrupt start-up at this point
         sys.stderr.write("fuzzy: ready: starting\n")
         sys.stderr.flush()

@@ -12,6 +12,7 @@ import os
 import signal
 import sys
 import threading
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -279,7 +280,8 @@ def main() -> None:
     try:
         # One name whatever starts it (`fuzzy`, `python -m fuzzyrules`): usage lines and shell completion's
         # variable (_FUZZY_COMPLETE) read it.
-        code = app(standalone_mode=False, prog_name="fuzzy")
+        with _only_the_command(sys.argv[1:]):
+            code = app(standalone_mode=False, prog_name="fuzzy")
     except typer.Exit as e:
         code = e.exit_code
     except (Interrupted, KeyboardInterrupt, Abort):
@@ -308,6 +310,25 @@ def main() -> None:
               "traceback)", file=sys.stderr)
         sys.exit(EXIT_INTERNAL)
     sys.exit(code or EXIT_OK)
+
+
+@contextmanager
+def _only_the_command(args: list[str]):
+    """While `fuzzy NAME ...` runs, the app holds only command NAME.
+
+    typer builds every command's parameters (their type hints resolved) before it dispatches: about 25 ms of
+    each start-up for commands that do not run. `fuzzy --help`, `fuzzy` alone, an unknown name and shell
+    completion see every command.
+    """
+    saved = app.registered_commands
+    name = args[0] if args and not args[0].startswith("-") else None
+    chosen = [c for c in saved if (c.name or typer.main.get_command_name(c.callback.__name__)) == name]
+    if chosen and "_FUZZY_COMPLETE" not in os.environ:
+        app.registered_commands = chosen
+    try:
+        yield
+    finally:
+        app.registered_commands = saved
 
 
 def _interrupted() -> None:
