@@ -100,15 +100,27 @@ def _evaluators(scenarios: Sequence[Scenario], options: Options, *, documents: M
         key = (s.rules_path("attraction"), s.rules.attraction_controller, _avoidance_path(s, options.preset),
                s.rules.avoidance_system)
         groups.setdefault(key, []).append(i)
-    out = []
-    for (att_path, att_name, avo_path, avo_name), robots in groups.items():
-        compile_options = dict(kind=options.kind, fou_scale=options.fou_scale, reducer=options.reducer)
-        attraction = fuzzyrules.compile(documents.get(str(att_path)) or fuzzyrules.load(att_path), att_name,
-                                        **compile_options)
-        avoidance = fuzzyrules.compile(documents.get(str(avo_path)) or fuzzyrules.load(avo_path), avo_name,
-                                       **compile_options)
-        out.append((attraction, avoidance, np.array(robots)))
-    return out
+    compiled: dict[tuple, object] = {}  # one evaluator per (file, controller): groups share it (`_by_controller`)
+
+    def evaluator(path, name):
+        if (str(path), name) not in compiled:
+            compiled[str(path), name] = fuzzyrules.compile(documents.get(str(path)) or fuzzyrules.load(path), name,
+                                                           kind=options.kind, fou_scale=options.fou_scale,
+                                                           reducer=options.reducer)
+        return compiled[str(path), name]
+
+    return [(evaluator(att_path, att_name), evaluator(avo_path, avo_name), np.array(robots))
+            for (att_path, att_name, avo_path, avo_name), robots in groups.items()]
+
+
+def _by_controller(controllers, part: int) -> list:
+    """(controller, its robots) for each distinct controller of `controllers`' groups (by identity): a controller
+    that several groups share (the avoidance system when only attraction differs) runs once over all its robots.
+    Robots are independent, so this changes no bit; it saves one evaluation per extra group and tick."""
+    merged: dict[int, tuple] = {}
+    for group in controllers:
+        merged.setdefault(id(group[part]), (group[part], []))[1].append(group[2])
+    return [(c, np.sort(np.concatenate(robots))) for c, robots in merged.values()]
 
 
 def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Options = Options(),
@@ -154,6 +166,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
     # `_evaluators(scenarios, options)` is also a seam (tests swap in C controllers): documents only when given
     controllers = (_evaluators(scenarios, options, documents=documents) if documents
                    else _evaluators(scenarios, options))
+    attractions, avoidances = _by_controller(controllers, 0), _by_controller(controllers, 1)
 
     pose = np.array([[*s.robot.start, s.robot.heading] for s in scenarios], dtype=float)
     mode = np.full(n, ATTRACT)
@@ -179,11 +192,13 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
 
         fuzzy_wheels = np.zeros((n, 4))  # VR_a, VL_a, VR_o, VL_o
         danger = np.zeros(n)
-        for attraction, avoidance, robots in controllers:
+        for attraction, robots in attractions:
             att = attraction.evaluate({"d": distance[robots], "phi": np.clip(bearing[robots], -np.pi / 2, np.pi / 2)})
+            fuzzy_wheels[robots, :2] = np.column_stack([att["VR"], att["VL"]])
+        for avoidance, robots in avoidances:
             inputs = {f"d{j}": estimate[robots, j] for j in range(8)}
             signals = avoidance.evaluate_signals({**inputs, "tie": tie[robots]})
-            fuzzy_wheels[robots] = np.column_stack([att["VR"], att["VL"], signals["w.VR"], signals["w.VL"]])
+            fuzzy_wheels[robots, 2:] = np.column_stack([signals["w.VR"], signals["w.VL"]])
             danger[robots] = np.max([signals[f"s{j}.I"] for j in range(6)], axis=0)
 
         running = (mode != DONE) & (mode != COLLIDED) & (mode != TIMEOUT)
