@@ -16,8 +16,6 @@ from fuzzyrules_cli.files import ready, write_files
 from fuzzyrules.errors import FuzzyRulesError, error
 
 EXIT_INVALID_INPUT = 1
-SCHEDULER_NEEDS = ("--scheduler needs the sweep engine (issue 16, `fuzzy sweep` on Dask), which is not merged yet; "
-                   "today's tune runs in this process")
 
 
 def _fail(console, e: FuzzyRulesError) -> None:
@@ -35,33 +33,48 @@ def tune(
     budget: Annotated[int | None, typer.Option(min=1, help="Evaluations, overriding the spec's; a larger one "
                                                "continues a finished tune.")] = None,
     force: Annotated[bool, typer.Option("--force", help="Start over, ignoring a checkpoint in --out.")] = False,
-    scheduler: Annotated[str | None, typer.Option("--scheduler", help="A running Dask scheduler (needs issue "
-                                                  "16; not available yet).")] = None,
+    workers: Annotated[int | None, typer.Option(min=1, help="Evaluate the closed loop through the sweep engine "
+                                                "on a local Dask cluster of N worker processes.")] = None,
+    scheduler: Annotated[str | None, typer.Option("--scheduler", help="Evaluate the closed loop through the "
+                                                  "sweep engine on a running Dask scheduler, tcp://HOST:PORT.")] = None,
+    connect_timeout: Annotated[float, typer.Option(min=0.1, help="Seconds to wait for --scheduler.")] = 10.0,
 ) -> None:
     """Tune membership functions and footprints of a .rules file against data or the closed loop.
 
-    Writes the tuned file, report.json, convergence.png and membership.png into --out.
+    Writes the tuned file, report.json, convergence.png and membership.png into --out. By default a
+    generation runs in this process as one lockstep batch; --workers / --scheduler send it through the sweep
+    engine (the same costs, bit for bit).
     """
+    from contextlib import nullcontext
+
     from rich.console import Console
 
     console = Console(highlight=False, soft_wrap=False)
-    if scheduler is not None:
-        _fail(console, FuzzyRulesError([error(SCHEDULER_NEEDS, code="tune")]))
     from fuzzyrules.tune.session import CHECKPOINT, Session
     from fuzzyrules.tune.spec import load_spec
 
     checkpoint = out / CHECKPOINT
     try:
         loaded, text = load_spec(spec)
-        session = Session(loaded, text, budget)
-        if checkpoint.is_file() and not force:
-            state = session.resume(checkpoint.read_bytes(), str(checkpoint))
-            console.print(f"resuming {checkpoint}: generation {state.generation}, {state.evaluations} evaluations")
-        else:
-            state = session.start()
-            write_files({checkpoint: state.dumps()})
-        state = _run(console, session, state, checkpoint)
-        outputs = session.finish(state)
+        cluster = nullcontext()
+        if workers is not None or scheduler is not None:
+            from fuzzyrules.study.execute import Dask
+            from fuzzyrules.tune.session import LOCAL_ONLY
+
+            if loaded.closed_loop is None:  # before a cluster starts
+                raise FuzzyRulesError([error(LOCAL_ONLY, code="tune")])
+
+            cluster = Dask(workers, scheduler, connect_timeout, dashboard=False)
+        with cluster as executor:
+            session = Session(loaded, text, budget, executor)
+            if checkpoint.is_file() and not force:
+                state = session.resume(checkpoint.read_bytes(), str(checkpoint))
+                console.print(f"resuming {checkpoint}: generation {state.generation}, {state.evaluations} evaluations")
+            else:
+                state = session.start()
+                write_files({checkpoint: state.dumps()})
+            state = _run(console, session, state, checkpoint)
+            outputs = session.finish(state)
     except FuzzyRulesError as e:
         _fail(console, e)
     try:

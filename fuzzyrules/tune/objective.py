@@ -2,21 +2,20 @@
 
 A candidate is the tuned text and its model, built and checked by `fuzzyrules.read_text`: one that fails
 the checks (`--strict` ones when the start file passes them) is never evaluated, it costs `PENALTY`
-(CMA-ES ranks candidates, so any cost above every real one would do). The costs of the valid ones come from an `Evaluator`, which sees a whole generation at once:
+(CMA-ES ranks candidates, so any cost above every real one would do). The costs of the valid ones come
+from an `Evaluator`, which sees a whole generation at once:
 
 - `DataFit`: a CSV of inputs and target outputs; the cost is the mean over the output columns of the RMSE
   sqrt(mean (y - t)^2) or the MAE mean |y - t|, in the outputs' units.
-- `ClosedLoop`: every candidate x training scenario x seed as ONE lockstep batch through
-  `fuzzyrules.sim.loop.simulate` (a batch may mix controllers: robots are grouped by their rules file); the
-  cost is the mean over runs of `Cost` (spec). The sweep engine (issue 16) will run the same batches on a
-  Dask cluster behind the same `Evaluator` interface.
+- closed loop (`fuzzyrules.tune.closed`): every candidate x training run as lockstep batches in this
+  process, or (`fuzzyrules.tune.cluster`) through the sweep engine on a Dask cluster; the cost is the mean
+  over runs of `Cost` (spec).
 """
 
 from __future__ import annotations
 
 import csv
 import math
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,9 +23,9 @@ from typing import Protocol
 
 import numpy as np
 
-from fuzzyrules.errors import FuzzyRulesError, Span, error
+from fuzzyrules.errors import Span, error
 from fuzzyrules.tune.problem import Problem
-from fuzzyrules.tune.spec import Cost, TuneSpec, TuneSpecError, located
+from fuzzyrules.tune.spec import TuneSpec, TuneSpecError, located
 
 PENALTY = 1e12
 """The cost of a candidate that fails `fuzzy check` (never evaluated)."""
@@ -135,142 +134,28 @@ class DataFit:
         return {"rows": self.rows, "metric": self.metric, "cost": self.cost_of(candidate.document)}
 
 
-# ---------------------------------------------------------------- closed loop
-
-
-def run_cost(m: dict, t_max: float, cost: Cost) -> float:
-    """The cost of one run's metrics (`Cost`)."""
-    caught = m["time_to_capture"]
-    gap = m["min_clearance"] if m["min_clearance"] is not None else 0.0
-    return (cost.capture_time * (caught if caught is not None else t_max) + cost.path * m["path_total"]
-            + cost.final_distance * m["final_distance"]
-            + cost.collision * bool(m["collision"]) + cost.no_capture * (caught is None)
-            + cost.clearance * max(0.0, cost.clearance_floor - gap))
-
-
-def scenarios_of(spec: TuneSpec, spec_text: str, names: list[str], key: str) -> list:
-    """The scenarios a closed-loop spec names (files beside the spec, or shipped names), shortened to t_max."""
-    from fuzzyrules import shipped
-    from fuzzyrules.sim.scenario import ScenarioError, load_scenario
-
-    out, problems, sources = [], [], {spec.source: spec_text}
-    for j, name in enumerate(names):
-        path = spec.resolve(name)
-        if not path.is_file():
-            path = shipped.find("scenarios", name) or path
-        try:
-            s = load_scenario(path)
-        except ScenarioError as e:
-            if not e.sources:
-                problems.append(located(spec_text, spec.source, ("closed_loop", key, j), e.diagnostics[0].message,
-                                        "a path relative to the spec, or a shipped name (fuzzy scenario --list)"))
-            else:
-                problems += e.diagnostics
-                sources.update(e.sources)
-            continue
-        t_max = spec.closed_loop.t_max
-        if t_max is not None:
-            s = s.model_copy(update={"control": s.control.model_copy(update={"t_max": t_max})})
-        out.append(s)
-    if problems:
-        raise TuneSpecError(problems, sources)
-    return out
-
-
-class ClosedLoop:
-    """Mean run cost over scenarios x seeds, a generation as one lockstep batch (module docstring)."""
-
-    def __init__(self, spec: TuneSpec, scenarios: list, seeds: Sequence[int]) -> None:
-        from fuzzyrules.sim.loop import Options
-
-        loop = spec.closed_loop
-        self.spec, self.scenarios, self.seeds, self.cost = spec, scenarios, list(seeds), loop.cost
-        self.options = Options(kind=spec.kind, preset=loop.preset, sensor_noise=loop.sensor_noise,
-                               target_noise=loop.target_noise, wheel_slip=loop.wheel_slip)
-        self.role = loop.role
-        self._dir = tempfile.TemporaryDirectory(prefix="fuzzy-tune-")
-        self._loaded: dict[str, object] = {}
-        self.runs = len(scenarios) * len(self.seeds)
-
-    def _scenario(self, s, rules: Path):
-        update = {self.role: str(rules)}
-        update["attraction_controller" if self.role == "attraction" else "avoidance_system"] = self.spec.controller
-        return s.model_copy(update={"rules": s.rules.model_copy(update=update)})
-
-    def _other(self, scenario) -> Path:
-        """The rules file of the role not tuned (the preset's avoidance file, as the loop picks it)."""
-        from fuzzyrules.sim.loop import _avoidance_path
-
-        if self.role == "attraction":
-            return _avoidance_path(scenario, self.options.preset).resolve()
-        return scenario.rules_path("attraction").resolve()
-
-    def _fixed(self, path: Path):
-        """The loaded file of the role not tuned, read once."""
-        import fuzzyrules
-
-        if str(path) not in self._loaded:
-            self._loaded[str(path)] = fuzzyrules.load(path)
-        return self._loaded[str(path)]
-
-    def metrics(self, candidates: Sequence[Candidate]) -> list[list[dict]]:
-        """Per candidate, the metrics of its runs (scenario-major, then seed)."""
-        from fuzzyrules.sim.loop import simulate
-
-        batch, seeds, documents = [], [], {}
-        for k, c in enumerate(candidates):
-            if c.document.uses:
-                raise FuzzyRulesError([error("a closed-loop tune of a file with 'use' is not supported yet",
-                                             hint="put the used controllers into the tuned file")])
-            rules = (Path(self._dir.name) / f"candidate-{k}.rules").resolve()
-            rules.write_text(c.text, encoding="utf-8")  # the file the runs name (and a sweep would ship)
-            documents[str(rules)] = c.document  # ... already loaded and checked: not read again
-            for s in self.scenarios:
-                scenario = self._scenario(s, rules)
-                batch += [scenario] * len(self.seeds)
-                seeds += self.seeds
-                other = self._other(scenario)
-                documents.setdefault(str(other), self._fixed(other))
-        if not batch:
-            return []
-        result = simulate(batch, seeds, self.options, documents=documents)
-        return [result.metrics[k * self.runs:(k + 1) * self.runs] for k in range(len(candidates))]
-
-    def _mean(self, runs: list[dict]) -> float:
-        t_max = {s.name: s.control.t_max for s in self.scenarios}
-        return float(np.mean([run_cost(m, t_max[m["scenario"]], self.cost) for m in runs]))
-
-    def costs(self, candidates: Sequence[Candidate]) -> list[float]:
-        return [self._mean(runs) for runs in self.metrics(candidates)]
-
-    def summary(self, candidate: Candidate) -> dict:
-        runs = self.metrics([candidate])[0]
-        caught = [m["time_to_capture"] for m in runs if m["time_to_capture"] is not None]
-        return {"runs": len(runs), "cost": self._mean(runs),
-                "success_rate": float(np.mean([m["success"] for m in runs])),
-                "collisions": int(sum(m["collision"] for m in runs)),
-                "captured": len(caught), "mean_time_to_capture": float(np.mean(caught)) if caught else None,
-                "min_clearance": min((m["min_clearance"] for m in runs if m["min_clearance"] is not None),
-                                     default=None)}
-
-
-def evaluators(spec: TuneSpec, spec_text: str, problem: Problem) -> tuple[Evaluator, Evaluator | None]:
-    """The training and held-out evaluators of the spec (held out: None when a data spec names no file)."""
+def evaluators(spec: TuneSpec, spec_text: str, problem: Problem, executor=None) -> tuple[Evaluator, Evaluator | None]:
+    """The training and held-out evaluators of the spec (held out: None when a data spec names no file).
+    A closed loop runs in this process, or through the sweep engine on `executor` (`fuzzyrules.study.execute`)."""
     if spec.data is not None:
         train = DataFit(spec, spec_text, problem)
         return train, (DataFit(spec, spec_text, problem, "heldout") if spec.data.heldout else None)
+    from fuzzyrules.tune.closed import ClosedLoop, training_set
+
     loop = spec.closed_loop
-    scenarios = scenarios_of(spec, spec_text, loop.scenarios, "scenarios")
-    held = scenarios_of(spec, spec_text, loop.heldout_scenarios, "heldout_scenarios") \
-        if loop.heldout_scenarios else scenarios
+    training, held = training_set(spec, spec_text), training_set(spec, spec_text, heldout=True)
     seeds = range(loop.seeds.first, loop.seeds.first + loop.seeds.count)
     held_seeds = range(loop.heldout_seeds.first, loop.heldout_seeds.first + loop.heldout_seeds.count)
     overlap = set(seeds) & set(held_seeds)
-    if overlap and not loop.heldout_scenarios:
+    if overlap and loop.heldout_scenarios is None and loop.heldout_random is None:
         raise TuneSpecError([located(spec_text, spec.source, ("closed_loop", "heldout_seeds"),
                                      f"held-out seeds overlap the training seeds ({min(overlap)}, ...)",
                                      "held-out seeds are seeds the tuning never saw")], {spec.source: spec_text})
-    return ClosedLoop(spec, scenarios, seeds), ClosedLoop(spec, held, held_seeds)
+    if executor is None:
+        return ClosedLoop(spec, training), ClosedLoop(spec, held)
+    from fuzzyrules.tune.cluster import SweepLoop
+
+    return SweepLoop(spec, training, executor), SweepLoop(spec, held, executor)
 
 
 def generation_costs(problem: Problem, evaluator: Evaluator, zs: Sequence[np.ndarray]) -> list[float]:

@@ -17,6 +17,7 @@ from fuzzyrules.tune.problem import build
 from fuzzyrules.tune.spec import TuneSpec
 
 CHECKPOINT = "checkpoint.pkl"
+LOCAL_ONLY = "--workers and --scheduler run closed-loop tunes: a data fit runs in this process"
 
 
 class TuneError(FuzzyRulesError):
@@ -35,11 +36,14 @@ class Outputs:
 class Session:
     """A tune of `spec` (see `fuzzyrules.tune`)."""
 
-    def __init__(self, spec: TuneSpec, spec_text: str, budget: int | None = None) -> None:
+    def __init__(self, spec: TuneSpec, spec_text: str, budget: int | None = None, executor=None) -> None:
+        """`executor` (entered, `fuzzyrules.study.execute`): the closed loop runs through the sweep engine."""
         self.spec, self.spec_text = spec, spec_text
         self.budget = budget if budget is not None else spec.optimiser.budget
         self.problem = build(spec, spec_text)
-        self.train, self.heldout = objective.evaluators(spec, spec_text, self.problem)
+        if executor is not None and spec.closed_loop is None:
+            raise TuneError([error(LOCAL_ONLY, code="tune")])
+        self.train, self.heldout = objective.evaluators(spec, spec_text, self.problem, executor)
         self.digest = spec.digest(self.problem.text)
         self.population = optimise.population_size(self.problem.size, spec.optimiser.population)
         if self.budget < self.population:

@@ -13,10 +13,11 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
 from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error
 from fuzzyrules.sim.scenario import Finite, NonNegative, Positive, _where
+from fuzzyrules.study.spec import Noise, Random, _listed
 
 Count = Annotated[int, Field(ge=1, le=1_000_000)]
 SECTIONS = ("centres", "widths", "fous", "param")
@@ -96,19 +97,35 @@ class Cost(_Section):
 
 
 class ClosedLoop(_Section):
-    """Closed loop: the tuned file drives the robot (as its attraction controller or avoidance system)."""
+    """Closed loop: the tuned file drives the robot (as its attraction controller or avoidance system).
+
+    The training runs: (scenarios and random layouts) x seeds x every point of the noise grids, the
+    vocabulary of sweep specs (`[[closed_loop.random]]` as `[[scenarios.random]]`, `noise` as `[noise]`)."""
 
     role: Literal["attraction", "avoidance"] = "attraction"
-    scenarios: Annotated[list[str], Field(min_length=1)]
+    scenarios: list[str] = []
+    random: Annotated[list[Random], BeforeValidator(_listed)] = []
     seeds: Seeds = Seeds()
+    noise: Noise = Noise()
     heldout_scenarios: list[str] | None = None  # default: the training scenarios
+    heldout_random: Annotated[list[Random], BeforeValidator(_listed)] | None = None  # default: the training's
     heldout_seeds: Seeds = Seeds(count=8, first=1_000_000)
+    heldout_noise: Noise | None = None  # default: the training's
     t_max: Positive | None = None  # s: shortens every scenario
     preset: Literal["robust", "paper"] = "robust"
-    sensor_noise: NonNegative | None = None
+    sensor_noise: NonNegative | None = None  # one level; `noise` gives grids
     target_noise: NonNegative | None = None
     wheel_slip: NonNegative | None = None
     cost: Cost = Cost()
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if not (self.scenarios or self.random):
+            raise ValueError("no training scenario: give scenarios or [[closed_loop.random]] tables")
+        for one, grid in (("sensor_noise", "sensor"), ("target_noise", "target"), ("wheel_slip", "wheel_slip")):
+            if getattr(self, one) is not None and getattr(self.noise, grid) is not None:
+                raise ValueError(f"give {one} (one level) or noise.{grid} (a grid), not both")
+        return self
 
 
 class Optimiser(_Section):

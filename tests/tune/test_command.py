@@ -103,9 +103,9 @@ def test_a_checkpoint_of_another_spec_is_refused(tipper_spec, tmp_path):
     assert fuzzy("tune", other, "--out", tmp_path, "--force", "--budget", 5).exit_code == 0
 
 
-def test_scheduler_needs_the_sweep_engine(tipper_spec, tmp_path):
-    result = fuzzy("tune", tipper_spec, "--out", tmp_path, "--scheduler", "tcp://localhost:8786")
-    assert result.exit_code == 1 and "needs the sweep engine (issue 16" in result.output
+def test_a_data_fit_refuses_the_cluster(tipper_spec, tmp_path):
+    result = fuzzy("tune", tipper_spec, "--out", tmp_path, "--workers", "2")
+    assert result.exit_code == 1 and "--workers and --scheduler run closed-loop tunes" in result.output
     assert not (tmp_path / "checkpoint.pkl").exists()
 
 
