@@ -40,7 +40,7 @@ class Session:
         """`executor` (entered, `fuzzyrules.study.execute`): the closed loop runs through the sweep engine."""
         self.spec, self.spec_text = spec, spec_text
         self.budget = budget if budget is not None else spec.optimiser.budget
-        self.problem = build(spec, spec_text)
+        self.problem = _build(spec, spec_text)
         if executor is not None and spec.closed_loop is None:
             raise TuneError([error(LOCAL_ONLY, code="tune")])
         self.train, self.heldout = objective.evaluators(spec, spec_text, self.problem, executor)
@@ -115,6 +115,27 @@ class Session:
             "convergence.png": _png(report.convergence_figure(state, _short(title))),
             "membership.png": _png(report.membership_figure(problem, start.document, final, _short(title))),
         }, costs, summaries)
+
+
+def _build(spec: TuneSpec, spec_text: str):
+    """`problem.build`; when the spec's entries have problems, those of its scenarios are reported with them."""
+    from fuzzyrules.errors import sort_diagnostics
+    from fuzzyrules.tune.spec import TuneSpecError
+
+    try:
+        return build(spec, spec_text)
+    except TuneSpecError as e:
+        found, sources = list(e.diagnostics), dict(e.sources)
+        if spec.closed_loop is not None:
+            from fuzzyrules.tune.closed import training_set
+
+            for heldout in (False, True):
+                try:
+                    training_set(spec, spec_text, heldout)
+                except TuneSpecError as late:
+                    found += late.diagnostics
+                    sources.update(late.sources)
+        raise TuneSpecError(sort_diagnostics(found), sources) from None
 
 
 def _short(title: str, width: int = 100) -> str:

@@ -15,7 +15,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
-from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error
+from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error, sort_diagnostics
 from fuzzyrules.sim.scenario import Finite, NonNegative, Positive, _where
 from fuzzyrules.study.spec import Noise, Random, _listed
 
@@ -175,15 +175,18 @@ class TuneSpec(_Section):
 
 
 def where(text: str, path: str, loc: tuple) -> Span:
-    """The line of a key path; `("centres", 1, "mirror")` is looked for in the second `[[centres]]` table."""
+    """The line of a key path; `("centres", 1, "mirror")` is looked for in the second `[[centres]]` table,
+    `("closed_loop", "random", 0, "count")` in the first `[[closed_loop.random]]`."""
     keys = list(loc)
-    if len(keys) >= 2 and isinstance(keys[0], str) and isinstance(keys[1], int):
-        header = re.compile(r"^\s*\[\[\s*" + re.escape(keys[0]) + r"\s*\]\]")
+    n = next((i for i, k in enumerate(keys) if isinstance(k, int)), 0)  # `[[closed_loop.random]]`: 2 keys
+    if n >= 1 and all(isinstance(k, str) for k in keys[:n]):
+        table = r"\s*\.\s*".join(re.escape(k) for k in keys[:n])
+        header = re.compile(r"^\s*\[\[\s*" + table + r"\s*\]\]")
         lines = text.split("\n")
         starts = [i for i, line in enumerate(lines) if header.match(line)]
-        if keys[1] < len(starts):
-            first = starts[keys[1]]
-            rest = [k for k in keys[2:] if isinstance(k, str)]
+        if keys[n] < len(starts):
+            first = starts[keys[n]]
+            rest = [k for k in keys[n + 1:] if isinstance(k, str)]
             key = re.compile(r"^\s*" + re.escape(rest[0]) + r"\s*=") if rest else None
             for i in range(first + 1, len(lines)):
                 if lines[i].lstrip().startswith("["):
@@ -230,7 +233,39 @@ def loads_spec(text: str, path: str = "<spec>") -> TuneSpec:
     try:
         return TuneSpec.model_validate({**data, "source": path})
     except ValidationError as e:
-        raise TuneSpecError(_diagnostics(e, text, path), {path: text}) from None
+        found, sources = _diagnostics(e, text, path), {path: text}
+        partial = _partial(data, path, [tuple(p["loc"]) for p in e.errors()])
+        if partial is not None:  # all problems at once: the entries given well are realised too
+            from fuzzyrules.tune.problem import build
+
+            try:
+                build(partial, text)
+            except FuzzyRulesError as late:
+                found += late.diagnostics
+                sources.update(late.sources)
+        raise TuneSpecError(sort_diagnostics(found), sources) from None
+
+
+def _partial(data: dict, path: str, wrong: list[tuple]) -> TuneSpec | None:
+    """The spec of the tables that passed validation (the rules file, the controller and the entries that
+    are well given, a stand-in objective), for `problem.build` to report what it finds in them; None when
+    the rules file or the controller is itself wrong."""
+    top = {w[0] for w in wrong if w}
+    if not isinstance(data, dict) or {"rules", "controller", "kind"} & top or not wrong:
+        return None
+    kept = {k: data[k] for k in ("rules", "controller", "kind") if k in data}
+    for section in SECTIONS:
+        entries = data.get(section)
+        if not isinstance(entries, list) or (section,) in wrong:
+            continue
+        bad = {w[1] for w in wrong if len(w) > 1 and w[0] == section}
+        kept[section] = [entry for k, entry in enumerate(entries) if k not in bad]
+    if not any(kept.get(section) for section in SECTIONS):
+        return None
+    try:
+        return TuneSpec.model_validate({**kept, "data": {"csv": "-"}, "source": path})
+    except ValidationError:
+        return None
 
 
 def load_spec(path: str | Path) -> tuple[TuneSpec, str]:

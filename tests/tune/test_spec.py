@@ -110,3 +110,69 @@ def test_one_objective_and_something_to_tune(tmp_path):
     text = f'rules = "{CASES_DIR / "tipper.rules"}"\ncontroller = "tipper"\n'
     got = _errors(text, str(tmp_path / "spec.toml"))
     assert got == [(1, "(top level): give one objective: a [data] table or a [closed_loop] table")]
+
+
+def test_schema_and_realisation_errors_come_together(tmp_path):
+    text = f"""\
+rules = "{RULES_DIR / 'attraction.rules'}"
+controller = "attraction"
+
+[[centres]]
+variables = ["dd"]
+
+[[widths]]
+variables = ["phi"]
+bounds = [0.5, -1]
+
+[[fous]]
+variables = ["VR"]
+max = 2.0
+
+[closed_loop]
+scenarios = ["fig14"]
+noise = {{ sensor = [-1, 10] }}
+"""
+    got = _errors(text, str(tmp_path / "spec.toml"))
+    assert got == [
+        (5, "centres.0.variables.0: no variable 'dd' in controller 'attraction' (known: d, phi, VR, VL)"),
+        (9, "widths.0.bounds.1: Input should be greater than 0, got -1"),
+        (13, "fous.0.max: fous(VR): a footprint starts wider (3) than max 2"),
+        (17, "closed_loop.noise.sensor.0: Input should be greater than or equal to 0, got -1"),
+    ]
+
+
+def test_noise_grids_and_random_layouts_are_located(tmp_path):
+    text = f"""\
+rules = "{RULES_DIR / 'attraction.rules'}"
+controller = "attraction"
+
+[[centres]]
+variables = ["VR"]
+
+[closed_loop]
+scenarios = ["fig14"]
+noise = {{ wheel_slpi = [0.1] }}
+
+[[closed_loop.random]]
+count = 0
+generator = "nope"
+
+[[closed_loop.random]]
+per_seed = true
+count = 3
+"""
+    got = _errors(text, str(tmp_path / "spec.toml"))
+    assert [line for line, _ in got] == [9, 12, 13, 15]
+    assert got[0][1] == "closed_loop.noise.wheel_slpi: unknown key"
+    assert got[1][1] == "closed_loop.random.0.count: Input should be greater than or equal to 1, got 0"
+    assert got[2][1].startswith("closed_loop.random.0.generator: Input should be 'random', 'open', ")
+    assert got[3][1].startswith("closed_loop.random.1: give either count (layouts from seeds first")
+
+
+def test_one_noise_level_or_a_grid_and_something_to_drive(tmp_path):
+    head = f'rules = "{RULES_DIR / "attraction.rules"}"\ncontroller = "attraction"\n[[centres]]\nvariables = ["VR"]\n'
+    got = _errors(head + '[closed_loop]\nscenarios = ["fig14"]\nsensor_noise = 5\nnoise = { sensor = [1, 2] }\n',
+                  str(tmp_path / "a.toml"))
+    assert got == [(5, "closed_loop: give sensor_noise (one level) or noise.sensor (a grid), not both")]
+    got = _errors(head + "[closed_loop]\nt_max = 5\n", str(tmp_path / "b.toml"))
+    assert got == [(5, "closed_loop: no training scenario: give scenarios or [[closed_loop.random]] tables")]
