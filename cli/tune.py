@@ -38,6 +38,9 @@ def tune(
     scheduler: Annotated[str | None, typer.Option("--scheduler", help="Evaluate the closed loop through the "
                                                   "sweep engine on a running Dask scheduler, tcp://HOST:PORT.")] = None,
     connect_timeout: Annotated[float, typer.Option(min=0.1, help="Seconds to wait for --scheduler.")] = 10.0,
+    optimizer: Annotated[str | None, typer.Option("--optimizer", help="cmaes, or optuna (its TPE sampler; needs "
+                                                  "optuna installed): overrides the spec's [optimiser] method.",
+                                                  show_default=False)] = None,
 ) -> None:
     """Tune membership functions and footprints of a .rules file against data or the closed loop.
 
@@ -56,6 +59,10 @@ def tune(
     checkpoint = out / CHECKPOINT
     try:
         loaded, text = load_spec(spec)
+        if optimizer is not None:
+            if optimizer not in ("cmaes", "optuna"):
+                raise FuzzyRulesError([error(f"--optimizer: expected cmaes or optuna, got {optimizer!r}")])
+            loaded = loaded.model_copy(update={"optimiser": loaded.optimiser.model_copy(update={"method": optimizer})})
         cluster = nullcontext()
         if workers is not None or scheduler is not None:
             from fuzzyrules.study.execute import Dask

@@ -58,8 +58,16 @@ def population_size(n: int, given: int | None) -> int:
 
 
 def start(digest: str, x0: np.ndarray, bounds: np.ndarray, sigma0: float, seed: int, population: int,
-          start_cost: float) -> State:
-    """A fresh state around x0 (the file as written), which is the best so far."""
+          start_cost: float, method: str = "cmaes") -> State:
+    """A fresh state around x0 (the file as written), which is the best so far. `method`: `cmaes`, or
+    `optuna` (`fuzzyrules.tune.optuna_search`: its TPE sampler; the state's `cma` is then that search)."""
+    if method == "optuna":
+        from fuzzyrules.tune.optuna_search import OptunaSearch, require
+
+        require()
+        search = OptunaSearch(x0, bounds, start_cost, population)
+        state = State(digest, search, start_cost, seed, best_z=list(map(float, x0)), best_cost=start_cost)
+        return State.loads(state.dumps())
     from cmaes import CMA
 
     cma = CMA(mean=np.asarray(x0, dtype=float), sigma=sigma0, bounds=bounds, seed=seed, population_size=population)

@@ -13,6 +13,7 @@ import numpy as np
 from fuzzyrules.tune.problem import Problem
 from fuzzyrules.tune.spec import TuneSpec
 
+METHODS = {"cmaes": "CMA-ES", "optuna": "optuna TPE"}
 KEYS = {
     "parameters": "every number the tune writes: its path (and aliases, for variables declared together), "
                   "its value in the input file (start) and in the tuned file (tuned)",
@@ -50,7 +51,8 @@ def header(spec: TuneSpec, problem: Problem, state, costs: dict, version: str) -
         f"Tuned by `fuzzy tune` (fuzzyrules {version}) from {Path(problem.path).name}, as {spec.kind.upper()} "
         f"controller '{spec.controller}': {problem.size} coordinates over {len(problem.tuned)} numbers: {blocks}.",
         f"Against: {objective_text(spec)}.",
-        f"CMA-ES seed {spec.optimiser.seed}, population {state.cma.population_size}, {state.evaluations} "
+        f"{METHODS[spec.optimiser.method]} seed {spec.optimiser.seed}, population {state.cma.population_size}, "
+        f"{state.evaluations} "
         f"evaluations ({state.generation} generations).",
         f"Training cost: {_cost(costs['training']['start'])} (start) -> {_cost(costs['training']['tuned'])} (tuned); "
         f"held-out cost: {_cost(costs['heldout']['start'])} (start) -> {_cost(costs['heldout']['tuned'])} (tuned).",
@@ -69,7 +71,8 @@ def report(spec: TuneSpec, problem: Problem, state, start: dict, tuned: dict, co
         "spec": {"path": spec.source, "content": spec.model_dump(mode="json")},
         "rules": {"input": problem.path, "output": out_name, "controller": spec.controller, "kind": spec.kind},
         "objective": objective_text(spec),
-        "optimiser": {"method": "cmaes", "seed": spec.optimiser.seed, "population": state.cma.population_size,
+        "optimiser": {"method": spec.optimiser.method, "seed": spec.optimiser.seed,
+                      "population": state.cma.population_size,
                       "sigma0": spec.optimiser.sigma0, "budget": budget,
                       "evaluations": state.evaluations, "generations": state.generation},
         "parameters": [{"path": problem.sites[i].path, "aliases": list(problem.sites[i].paths[1:]),

@@ -46,6 +46,10 @@ class Session:
         self.train, self.heldout = objective.evaluators(spec, spec_text, self.problem, executor)
         self.digest = spec.digest(self.problem.text)
         self.population = optimise.population_size(self.problem.size, spec.optimiser.population)
+        if spec.optimiser.method == "optuna":
+            from fuzzyrules.tune.optuna_search import require
+
+            require()  # before any evaluation
         if self.budget < self.population:
             raise TuneError([error(f"a budget of {self.budget} evaluations is less than one generation "
                                    f"({self.population} candidates)", hint="raise the budget, or set "
@@ -65,7 +69,7 @@ class Session:
         cost = self.train.costs([first])[0]
         o = self.spec.optimiser
         return optimise.start(self.digest, self.problem.start, self.problem.bounds, o.sigma0, o.seed,
-                              self.population, cost)
+                              self.population, cost, o.method)
 
     def resume(self, data: bytes, where: str) -> optimise.State:
         """The state of a checkpoint of this very spec (budget aside) and rules file."""
@@ -106,6 +110,10 @@ class Session:
         final = fuzzyrules.loads(text, name)
         versions = {"fuzzyrules": fuzzyrules.__version__, "cmaes": cmaes.__version__, "numpy": np.__version__,
                     "matplotlib": matplotlib.__version__}
+        if self.spec.optimiser.method == "optuna":
+            import optuna
+
+            versions["optuna"] = optuna.__version__
         content = report.report(self.spec, problem, state, start_values, tuned_values, costs, summaries, name,
                                 versions, self.budget)
         title = f"{self.spec.controller} ({self.spec.kind.upper()}): {report.objective_text(self.spec)}"

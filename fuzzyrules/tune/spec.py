@@ -129,7 +129,7 @@ class ClosedLoop(_Section):
 
 
 class Optimiser(_Section):
-    method: Literal["cmaes"] = "cmaes"  # optuna is not supported yet
+    method: Literal["cmaes", "optuna"] = "cmaes"  # optuna: its TPE sampler, when optuna is installed
     budget: Annotated[int, Field(ge=1, le=10_000_000)] = 200  # evaluations
     population: Annotated[int, Field(ge=2, le=10_000)] | None = None  # default: CMA-ES's 4 + 3 ln n
     sigma0: Annotated[float, Field(gt=0, le=1)] = 0.2
