@@ -67,25 +67,25 @@ _BATCH = 64  # obstacle candidates drawn at once
 # ---------------------------------------------------------------- target
 
 
-def _draw_target(rng: np.random.Generator, kind: str) -> dict:
+def _draw_target(rng: np.random.Generator, kind: str, speed: tuple[float, float] = SPEED) -> dict:
     u = rng.uniform
     if kind == "circle":
         return {"kind": "circle", "center": (u(100.0, 380.0), u(100.0, 380.0)), "radius": u(60.0, 100.0),
                 "start_angle": u(-math.pi, math.pi), "direction": "ccw" if rng.random() < 0.5 else "cw",
-                "sweep": u(math.pi, 1.5 * math.pi), "speed": u(*SPEED)}
+                "sweep": u(math.pi, 1.5 * math.pi), "speed": u(*speed)}
     if kind == "sinusoid":
         x0 = u(0.0, 200.0)
         sign = 1.0 if rng.random() < 0.5 else -1.0
         return {"kind": "sinusoid", "x0": x0, "y0": u(100.0, 400.0), "amplitude": sign * u(20.0, 50.0),
-                "wavelength": u(150.0, 250.0), "vx": u(*SPEED), "x_end": x0 + u(250.0, 350.0)}
+                "wavelength": u(150.0, 250.0), "vx": u(*speed), "x_end": x0 + u(250.0, 350.0)}
     start = np.array([u(0.0, 400.0), u(0.0, 400.0)])
     angle, length = u(-math.pi, math.pi), u(250.0, 350.0)
     end = start + length * np.array([math.cos(angle), math.sin(angle)])
     return {"kind": "line", "start": tuple(map(float, start)), "end": tuple(map(float, end)),
-            "speed": u(*SPEED)}
+            "speed": u(*speed)}
 
 
-def _target(rng: np.random.Generator, base: Scenario) -> tuple[dict, np.ndarray, float, int]:
+def _target(rng: np.random.Generator, base: Scenario, speed=SPEED) -> tuple[dict, np.ndarray, float, int]:
     """A target table that passes the checks, its path samples, its duration, and how many draws it took."""
     start = np.zeros(2)  # the robot starts at (0, 0)
     longest = base.control.t_max - END_TIME
@@ -96,7 +96,7 @@ def _target(rng: np.random.Generator, base: Scenario) -> tuple[dict, np.ndarray,
     extra = {"delay": base.target.delay, "measurement_noise": base.target.measurement_noise}
     kind = kinds[rng.choice(len(kinds), p=weights / weights.sum())]  # drawn once: kinds keep their weights
     for tries in range(1, TARGET_TRIES + 1):
-        table = {**_draw_target(rng, kind), **extra}
+        table = {**_draw_target(rng, kind, speed), **extra}
         spec = target_spec(Scenario.model_validate({"name": "probe", "target": table}).target)
         seconds = duration(spec)
         if not MIN_DURATION <= seconds <= longest:
@@ -122,7 +122,8 @@ def _arena(points: np.ndarray, slack: float) -> tuple[float, float, float, float
 # ---------------------------------------------------------------- obstacles
 
 
-def _obstacles(rng: np.random.Generator, count: int, points: np.ndarray, slack: float, arena, robot: float):
+def _obstacles(rng: np.random.Generator, count: int, points: np.ndarray, slack: float, arena, robot: float,
+               radius: tuple[float, float] = OBSTACLE_RADIUS):
     """Up to `count` discs (x, y, r) placed by rejection sampling; see the module docstring for the rules."""
     x0, y0, w, h = arena
     wall = 3.0 * robot  # 1.5 robot diameters
@@ -131,7 +132,7 @@ def _obstacles(rng: np.random.Generator, count: int, points: np.ndarray, slack: 
     placed: list[tuple[float, float, float]] = []
     for _ in range(count):
         for _batch in range(OBSTACLE_TRIES // _BATCH):
-            r = rng.uniform(*OBSTACLE_RADIUS, _BATCH)
+            r = rng.uniform(*radius, _BATCH)
             c = rng.uniform(region_lo, region_hi, (_BATCH, 2))
             ok = (c[:, 0] - r - x0 >= wall) & (x0 + w - c[:, 0] - r >= wall)
             ok &= (c[:, 1] - r - y0 >= wall) & (y0 + h - c[:, 1] - r >= wall)
@@ -152,12 +153,16 @@ def _obstacles(rng: np.random.Generator, count: int, points: np.ndarray, slack: 
 # ---------------------------------------------------------------- scenarios
 
 
-def random_scenario(seed: int, *, base: Scenario | None = None) -> Scenario:
-    """A valid random scenario named `random-<seed>`, the same for the same seed (and base).
+def random_scenario(seed: int, *, base: Scenario | None = None, obstacles: tuple[int, int] = OBSTACLES,
+                    obstacle_radius: tuple[float, float] = OBSTACLE_RADIUS,
+                    target_speed: tuple[float, float] = SPEED) -> Scenario:
+    """A valid random scenario named `random-<seed>`, the same for the same seed (and base and ranges).
 
     Args:
         seed: a non-negative integer, fed to `np.random.default_rng`.
         base: where everything that is not drawn comes from (default: `Scenario` defaults, shipped rules).
+        obstacles, obstacle_radius, target_speed: the ranges drawn from (defaults: the module's constants;
+            with them, the layouts are those of every earlier version).
 
     Returns:
         The scenario; its `source` is the base's, so relative `.rules` paths still resolve.
@@ -167,12 +172,12 @@ def random_scenario(seed: int, *, base: Scenario | None = None) -> Scenario:
     if base is None:
         base = Scenario.model_validate({"name": "base", "target": {"kind": "circle", "center": (200.0, 200.0),
                                                                    "radius": 80.0}})
-    table, points, seconds, _ = _target(rng, base)
+    table, points, seconds, _ = _target(rng, base, tuple(target_speed))
     slack = float(np.hypot(*np.diff(points, axis=0).T).max())
     arena = _arena(points, slack)
     heading = float(rng.uniform(-math.pi, math.pi))
-    wanted = int(rng.integers(OBSTACLES[0], OBSTACLES[1] + 1))
-    circles = _obstacles(rng, wanted, points, slack, arena, base.robot.radius)
+    wanted = int(rng.integers(obstacles[0], obstacles[1] + 1))
+    circles = _obstacles(rng, wanted, points, slack, arena, base.robot.radius, tuple(obstacle_radius))
 
     shape = {"circle": "circle of radius {radius:.0f} mm about ({c[0]:.0f}, {c[1]:.0f}), {direction}, "
                        "sweep {sweep:.2f} rad, {speed:.1f} mm/s",

@@ -51,6 +51,7 @@ class Source:
     seeds: tuple[int, ...] = ()  # the layouts' generator seeds; () with per_seed
     per_seed: bool = False
     base: Scenario | None = None
+    ranges: tuple[tuple[str, tuple], ...] = ()  # generator 'random': (name, (lo, hi)) of the ranges given
 
     def layouts(self, seeds: range) -> list[tuple[int | None, int]]:
         """(layout seed or None for a file, noise seed) of every run of this source, in order."""
@@ -118,7 +119,7 @@ def _sources(spec: Spec) -> list[Source]:
         base = load_scenario(spec.resolve(block.base)) if block.base else None
         seeds = () if block.per_seed else tuple(range(block.first, block.first + block.count))
         out.append(Source(group=block.name or block.generator, generator=block.generator, seeds=seeds,
-                          per_seed=block.per_seed, base=base))
+                          per_seed=block.per_seed, base=base, ranges=block.ranges()))
     return out
 
 
@@ -149,7 +150,7 @@ def layout(source: Source, seed: int | None) -> tuple[Scenario, bool | None]:
     if source.generator == "random":
         from fuzzyrules.sim.generate import random_scenario
 
-        return random_scenario(seed, base=source.base), None
+        return random_scenario(seed, base=source.base, **dict(source.ranges)), None
     from fuzzyrules.sim.families import layout as family_layout
 
     found = family_layout(source.generator, seed)

@@ -13,7 +13,7 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Annotated, Literal
 
-from pydantic import BeforeValidator, Field, ValidationError, create_model, model_validator
+from pydantic import BeforeValidator, Field, ValidationError, create_model, model_serializer, model_validator
 
 from fuzzyrules import shipped
 from fuzzyrules.errors import Diagnostic, FuzzyRulesError, error, sort_diagnostics
@@ -52,6 +52,13 @@ def _limited(name: str):
     return Annotated[float, Number, Field(ge=0, le=LIMITS[name], allow_inf_nan=False)]
 
 
+RANGES = ("obstacles", "obstacle_radius", "target_speed")
+"""`[[scenarios.random]]` keys of generator `random`'s ranges."""
+_Discs = Annotated[int, Number, Field(ge=0, le=50)]
+_Radius = Annotated[float, Number, Field(gt=0, le=100, allow_inf_nan=False)]
+_Speed = Annotated[float, Number, Field(gt=0, le=200, allow_inf_nan=False)]
+
+
 class Random(_Section):
     """Generated scenarios: `count` layouts from generator seeds first, first + 1, ...; or with `per_seed`
     one layout per noise seed, drawn from that seed (as `fuzzy compare random`)."""
@@ -62,6 +69,15 @@ class Random(_Section):
     first: Seed = 0
     per_seed: bool = False
     base: str | None = None  # generator 'random' only: a scenario file giving everything not drawn
+    # generator 'random' only: the ranges drawn from, [lo, hi] (default: fuzzyrules.sim.generate's)
+    obstacles: tuple[_Discs, _Discs] | None = None  # how many discs
+    obstacle_radius: tuple[_Radius, _Radius] | None = None  # mm
+    target_speed: tuple[_Speed, _Speed] | None = None  # mm/s
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        """Ranges not given are left out: a study's digest is the one it had before they existed."""
+        return {k: v for k, v in handler(self).items() if k not in RANGES or v is not None}
 
     @model_validator(mode="after")
     def _count(self):
@@ -69,7 +85,16 @@ class Random(_Section):
             raise ValueError("give either count (layouts from seeds first, first + 1, ...) or per_seed = true")
         if self.base is not None and self.generator != "random":
             raise ValueError("base is for generator 'random' only (the families build their own layouts)")
+        for name, (lo, hi) in self.ranges():
+            if self.generator != "random":
+                raise ValueError(f"{name} is for generator 'random' only (the families draw their own)")
+            if lo > hi:
+                raise ValueError(f"{name}: expected [lo, hi] with lo <= hi, got [{lo:g}, {hi:g}]")
         return self
+
+    def ranges(self) -> tuple[tuple[str, tuple], ...]:
+        """(name, (lo, hi)) of the generator ranges given, for `random_scenario`'s keywords."""
+        return tuple((k, tuple(getattr(self, k))) for k in RANGES if getattr(self, k) is not None)
 
 
 def _listed(v):

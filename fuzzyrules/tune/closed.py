@@ -92,7 +92,7 @@ def _generated(spec: TuneSpec, spec_text: str, blocks, key: str, seeds: range) -
             continue
         layouts = () if block.per_seed else tuple(range(block.first, block.first + block.count))
         source = Source(group=block.name or block.generator, generator=block.generator, seeds=layouts,
-                        per_seed=block.per_seed, base=base)
+                        per_seed=block.per_seed, base=base, ranges=block.ranges())
         built: dict[int, object] = {}
         try:
             for lay, seed in source.layouts(seeds):
