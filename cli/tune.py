@@ -54,7 +54,7 @@ def tune(
 
     console = Console(highlight=False, soft_wrap=False)
     from fuzzyrules.tune.session import CHECKPOINT, Session
-    from fuzzyrules.tune.spec import load_spec
+    from fuzzyrules.tune.problem import load_spec
 
     checkpoint = out / CHECKPOINT
     try:

@@ -12,6 +12,7 @@ from fuzzyrules.errors import Diagnostic, ModelError
 from fuzzyrules.tune import params
 from fuzzyrules.tune.rewrite import is_formatted, quantise, rewrite
 from fuzzyrules.tune.sites import Site, find_sites
+from fuzzyrules.tune import spec as specs
 from fuzzyrules.tune.spec import SECTIONS, TuneSpec, TuneSpecError, located
 
 CATEGORY = {"centres": "location", "widths": "width", "fous": "fou"}
@@ -114,6 +115,16 @@ def _select(spec: TuneSpec, document, sites: list[Site], section: str, k: int, e
 
 def _label(section: str, entry) -> str:
     return f"{section}({', '.join(entry.variables)}{': ' + ', '.join(entry.terms) if entry.terms else ''})"
+
+
+def loads_spec(text: str, path: str = "<spec>") -> TuneSpec:
+    """`spec.loads_spec`, the problems of the entries given well reported with the schema's (`build`)."""
+    return specs.loads_spec(text, path, build)
+
+
+def load_spec(path) -> tuple[TuneSpec, str]:
+    """`spec.load_spec`, with the entries given well realised as `loads_spec` does."""
+    return specs.load_spec(path, build)
 
 
 def build(spec: TuneSpec, spec_text: str) -> Problem:

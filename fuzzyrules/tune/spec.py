@@ -10,6 +10,7 @@ import hashlib
 import json
 import re
 import tomllib
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -218,8 +219,9 @@ def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]
     return out
 
 
-def loads_spec(text: str, path: str = "<spec>") -> TuneSpec:
-    """Parse and validate a tune spec; raises `TuneSpecError` with every problem located."""
+def loads_spec(text: str, path: str = "<spec>", realise: Callable | None = None) -> TuneSpec:
+    """Parse and validate a tune spec; raises `TuneSpecError` with every problem located. With `realise`
+    (`problem.build`), the problems it finds in the entries given well come with the schema's."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -234,12 +236,10 @@ def loads_spec(text: str, path: str = "<spec>") -> TuneSpec:
         return TuneSpec.model_validate({**data, "source": path})
     except ValidationError as e:
         found, sources = _diagnostics(e, text, path), {path: text}
-        partial = _partial(data, path, [tuple(p["loc"]) for p in e.errors()])
+        partial = _partial(data, path, [tuple(p["loc"]) for p in e.errors()]) if realise else None
         if partial is not None:  # all problems at once: the entries given well are realised too
-            from fuzzyrules.tune.problem import build
-
             try:
-                build(partial, text)
+                realise(partial, text)
             except FuzzyRulesError as late:
                 found += late.diagnostics
                 sources.update(late.sources)
@@ -268,8 +268,8 @@ def _partial(data: dict, path: str, wrong: list[tuple]) -> TuneSpec | None:
         return None
 
 
-def load_spec(path: str | Path) -> tuple[TuneSpec, str]:
-    """Read and validate a spec file: (spec, its text)."""
+def load_spec(path: str | Path, realise: Callable | None = None) -> tuple[TuneSpec, str]:
+    """Read and validate a spec file: (spec, its text); `realise` as for `loads_spec`."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -277,4 +277,4 @@ def load_spec(path: str | Path) -> tuple[TuneSpec, str]:
         raise TuneSpecError([error(f"no such tune spec: {p}", code="io")]) from None
     except (OSError, UnicodeDecodeError) as e:
         raise TuneSpecError([error(f"cannot read {p}: {e}", code="io")]) from None
-    return loads_spec(text, str(p)), text
+    return loads_spec(text, str(p), realise), text

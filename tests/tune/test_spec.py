@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from fuzzyrules.tune.problem import build
-from fuzzyrules.tune.spec import TuneSpecError, loads_spec
+from fuzzyrules.tune.problem import build, loads_spec
+from fuzzyrules.tune.spec import TuneSpecError
 from tests.conftest import CASES_DIR, RULES_DIR
 
 
