@@ -135,6 +135,7 @@ class ClosedLoop:
         self.spec, self.training, self.cost, self.role = spec, training, loop.cost, loop.role
         self._dir = tempfile.TemporaryDirectory(prefix="fuzzy-tune-")
         self._loaded: dict[str, object] = {}
+        self._groups: list[list[int]] | None = None
         self.runs = len(training)
 
     def options(self, condition):
@@ -171,10 +172,12 @@ class ClosedLoop:
         """Indices of the training runs that can share one lockstep batch (`sim.loop.SHARED`), in order."""
         from fuzzyrules.study.plan import _shared_key
 
-        by_key: dict[str, list[int]] = {}
-        for j, (s, _) in enumerate(self.training.runs):
-            by_key.setdefault(_shared_key(s), []).append(j)
-        return list(by_key.values())
+        if self._groups is None:
+            by_key: dict[str, list[int]] = {}
+            for j, (s, _) in enumerate(self.training.runs):
+                by_key.setdefault(_shared_key(s), []).append(j)
+            self._groups = list(by_key.values())
+        return self._groups
 
     def metrics(self, candidates: Sequence) -> list[list[dict]]:
         """Per candidate, the metrics of its runs (condition-major, then the training set's runs)."""
