@@ -2,6 +2,7 @@
 generations x 32 training seeds estimated from them.
 
     python -m benchmarks.tune [--seeds 32] [--population 16] [--short 3] [--scenario fig14_circle_obstacles]
+                              [--workers 2]
 
 Data fit: a generation of the tipper (centres of `tip`, widths of `service`) against 100 rows; a candidate is
 rewritten, loaded and checked (`fuzzy check --strict`), compiled and evaluated. Yardstick, in the same run:
@@ -12,7 +13,9 @@ Closed loop: one generation of the attraction controller (centres of d, phi mirr
 to --short seconds. Yardstick, in the same run: the start controller alone on the seeds over the scenario's
 whole horizon, which also gives the number of ticks a generation takes (the batch steps until its last
 robot stops). Estimate: 40 generations x (seconds per tick of a generation) x (ticks of the yardstick),
-plus the start's and the held-out evaluations; it is an estimate, under the load printed with it.
+plus the start's and the held-out evaluations; it is an estimate, under the load printed with it. With
+--workers N, the same generation also through the sweep engine (`fuzzy tune --workers N`), and whether
+its costs equal the in-process ones.
 """
 
 from __future__ import annotations
@@ -90,9 +93,8 @@ csv = "data.csv"
           "rewritten, loaded, checked and compiled)")
 
 
-def closed_loop(folder: Path, population: int, seeds: int, short: float, scenario: str) -> None:
+def closed_loop(folder: Path, population: int, seeds: int, short: float, scenario: str, workers: int = 0) -> None:
     from fuzzyrules.sim.loop import Options, simulate
-    from fuzzyrules.tune.objective import Candidate
 
     spec = f"""rules = "{ROOT / 'rules' / 'attraction.rules'}"
 controller = "attraction"
@@ -114,11 +116,9 @@ heldout_seeds = {{ count = {seeds}, first = 1000000 }}
 """
     full = _session(spec, folder)
     yard = full.train
-    start_candidate = Candidate(full.problem.text, full.problem.document)
     t0 = time.perf_counter()
-    scenarios = [yard._scenario(s, Path(full.problem.path)) for s in yard.scenarios]
-    result = simulate([s for s in scenarios for _ in range(seeds)], list(range(seeds)) * len(scenarios),
-                      Options(kind="t1"))
+    scenario_ = yard._scenario(yard.training.runs[0][0], Path(full.problem.path))  # the spec names one
+    result = simulate([scenario_] * seeds, list(range(seeds)), Options(kind="t1"))
     yard_wall = time.perf_counter() - t0
     ticks = len(result.t)
     print(f"yardstick: the start controller alone, {seeds} seeds of {scenario} over its whole horizon "
@@ -128,18 +128,39 @@ heldout_seeds = {{ count = {seeds}, first = 1000000 }}
     t0 = time.perf_counter()
     shortened.costs_of(zs)
     wall = time.perf_counter() - t0
-    short_ticks = int(np.ceil(short / yard.scenarios[0].control.period)) + 1
+    short_ticks = int(np.ceil(short / scenario_.control.period)) + 1
     per_tick = wall / short_ticks
     print(f"closed loop: one generation of {population} candidates x {seeds} seeds = {population * seeds} robots in "
           f"one batch, {short:g} s ({short_ticks} ticks): {wall:.1f} s, {population / wall:.2f} candidates/s "
           f"at this horizon, {population * seeds * short_ticks / wall:.0f} robot-ticks/s")
+    if workers:
+        sweep_generation(shortened, zs, wall, workers)
     generation = per_tick * ticks
     extra = 3 * yard_wall  # the start's training cost, and the start and tuned on the held-out seeds
     total = 40 * generation + extra
     print(f"estimate: a generation over the whole horizon ~ {generation:.0f} s; 16 x 40 x {seeds} seeds: "
           f"~ {total / 60:.0f} min ({total:.0f} s) with the start and held-out evaluations; "
           f"{'within' if total < 900 else 'over'} the issue's 15 minutes")
-    del start_candidate
+
+
+def sweep_generation(session, zs, in_process: float, workers: int) -> None:
+    """The same generation through the sweep engine on a local cluster of `workers` processes (the second
+    call is timed: the first starts the workers' numba kernels and imports)."""
+    from fuzzyrules.study.execute import Dask
+    from fuzzyrules.tune.cluster import SweepLoop
+    from fuzzyrules.tune.objective import candidate
+
+    found = [candidate(session.problem, session.problem.values(z)) for z in zs]
+    valid = [c for c in found if c is not None]
+    with Dask(workers, dashboard=False) as executor:
+        loop = SweepLoop(session.spec, session.train.training, executor)
+        same = loop.costs(valid) == session.train.costs(valid)
+        t0 = time.perf_counter()
+        loop.costs(valid)
+        wall = time.perf_counter() - t0
+    print(f"on the sweep engine's executor, {workers} local workers (one slice of candidates each): {wall:.1f} s, "
+          f"{len(valid) / wall:.2f} candidates/s; in process {in_process:.1f} s (ratio {in_process / wall:.2f}); "
+          f"the same costs: {same}")
 
 
 def main() -> None:
@@ -149,13 +170,14 @@ def main() -> None:
     parser.add_argument("--short", type=float, default=3.0, help="s: the horizon of the timed generation")
     parser.add_argument("--scenario", default="fig14_circle_obstacles")
     parser.add_argument("--skip-closed-loop", action="store_true")
+    parser.add_argument("--workers", type=int, default=0, help="also time the generation on a local cluster")
     args = parser.parse_args()
     os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
     print(_machine())
     with tempfile.TemporaryDirectory() as tmp:
         data_fit(Path(tmp), args.population)
         if not args.skip_closed_loop:
-            closed_loop(Path(tmp), args.population, args.seeds, args.short, args.scenario)
+            closed_loop(Path(tmp), args.population, args.seeds, args.short, args.scenario, args.workers)
     print(_machine())
 
 

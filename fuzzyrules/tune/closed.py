@@ -127,6 +127,13 @@ def training_set(spec: TuneSpec, spec_text: str, heldout: bool = False) -> Train
     return TrainingSet(tuple(Condition(*v) for v in itertools.product(*grids)), tuple(runs))
 
 
+def refuse_uses(candidates: Sequence) -> None:
+    """Candidates are written to a folder of their own, where a relative `use` would not resolve."""
+    if any(c.document.uses for c in candidates):
+        raise FuzzyRulesError([error("a closed-loop tune of a file with 'use' is not supported yet",
+                                     hint="put the used controllers into the tuned file")])
+
+
 class ClosedLoop:
     """Mean run cost over a training set, a generation in this process as lockstep batches (module docstring)."""
 
@@ -183,10 +190,7 @@ class ClosedLoop:
         """Per candidate, the metrics of its runs (condition-major, then the training set's runs)."""
         from fuzzyrules.sim.loop import simulate
 
-        for c in candidates:
-            if c.document.uses:
-                raise FuzzyRulesError([error("a closed-loop tune of a file with 'use' is not supported yet",
-                                             hint="put the used controllers into the tuned file")])
+        refuse_uses(candidates)
         scenarios, documents = [], {}
         for k, c in enumerate(candidates):
             rules = (Path(self._dir.name) / f"candidate-{k}.rules").resolve()

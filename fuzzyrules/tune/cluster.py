@@ -1,90 +1,76 @@
-"""Closed-loop costs through the sweep engine: a generation as chunks on an executor of
-`fuzzyrules.study.execute` (`Dask`: a local cluster or a running scheduler).
+"""Closed-loop costs on the sweep engine's executors (`fuzzyrules.study.execute`: `Dask`, a local cluster or
+a running scheduler; `InProcess`).
 
-Each candidate's runs are cut as a sweep cuts a variant's: chunks of at most `CHUNK_SIZE` runs of one
-condition and batch group, run by the sweep's task (`fuzzyrules.study.runs.run_chunk`), the candidate being
-the chunk's variant. A chunk carries its candidate's text, which the worker writes to a file of its own, so
-a worker needs no shared folder for the candidates (only the fixed file of the other role, e.g. the shipped
-avoidance file, as a sweep's workers need their files). A run's result depends only on its scenario, seed,
-condition and controller, so the costs are those of the in-process `ClosedLoop`, bit for bit.
+A generation is cut into as many tasks as the cluster has workers, each a contiguous slice of the
+candidates, and each task is the in-process lockstep batch of its slice (`ClosedLoop.metrics`: every
+candidate of the slice x every training run, one batch per noise level). Why not the sweep's own chunk
+task (one variant per chunk of 32 runs)? A lockstep batch costs mostly per tick, not per robot: as
+sweep chunks, a 16 x 32 generation took 3.3x as long on two workers as one batch of 512 in process
+(`python -m benchmarks.tune --workers 2 --short 25`), so the slices stay as large as the workers allow. A task carries its candidates' texts, which the worker
+reads itself, so workers need no shared folder for the candidates (only the fixed file of the other role,
+e.g. the shipped avoidance file, as a sweep's workers need theirs). A run depends only on its scenario,
+seed, condition and controller, so the costs are those of the in-process `ClosedLoop`, bit for bit.
 """
 
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
-from pathlib import Path
+from dataclasses import dataclass
 
-from fuzzyrules.errors import FuzzyRulesError, error
-from fuzzyrules.study.plan import CHUNK_SIZE, Chunk, Setup, Source
-from fuzzyrules.tune.closed import ClosedLoop
+from fuzzyrules.tune.closed import ClosedLoop, TrainingSet, refuse_uses
 
 _METRICS = ("time_to_capture", "min_clearance", "path_total", "final_distance", "collision", "success")
+"""What the costs and summaries read of a run's metrics (all that travels back)."""
 
 
 @dataclass(frozen=True)
 class Task:
-    """One chunk of one candidate: the candidate's text travels with it."""
+    """A slice of a generation: the spec, the training set and the candidates' texts."""
 
-    chunk: Chunk
-    role: str
+    spec: object
+    training: TrainingSet
+    texts: tuple[str, ...]
+    first: int  # the index of the slice's first candidate in the generation
+
+
+@dataclass(frozen=True)
+class _Candidate:
+    """A candidate read again on the worker (as `objective.Candidate`: its text and its model)."""
+
     text: str
+    document: object
 
 
-def run_task(task: Task) -> list[dict]:
-    """The rows of one chunk (`run_chunk`), its candidate written to a file of this worker's own."""
-    from fuzzyrules.study.runs import run_chunk
+def run_task(task: Task) -> list[list[dict]]:
+    """Per candidate of the slice, the metrics of its runs, as `ClosedLoop.metrics` gives them."""
+    import fuzzyrules
 
-    with tempfile.TemporaryDirectory(prefix="fuzzy-tune-") as folder:
-        path = Path(folder) / "candidate.rules"
-        path.write_text(task.text, encoding="utf-8")
-        v = task.chunk.variant
-        return run_chunk(replace(task.chunk, variant=replace(v, rules={**v.rules, task.role: str(path)})))
+    candidates = [_Candidate(text, fuzzyrules.read_text(text, f"candidate-{task.first + k}.rules").document)
+                  for k, text in enumerate(task.texts)]
+    runs = ClosedLoop(task.spec, task.training).metrics(candidates)
+    return [[{m: r[m] for m in _METRICS} for r in rows] for rows in runs]
 
 
 class SweepLoop(ClosedLoop):
-    """`ClosedLoop` whose generations run as sweep chunks on `executor` (already entered)."""
+    """`ClosedLoop` whose generations run as tasks on `executor` (already entered)."""
 
-    def __init__(self, spec, training, executor, chunk_size: int = CHUNK_SIZE) -> None:
+    def __init__(self, spec, training, executor, tasks: int | None = None) -> None:
         super().__init__(spec, training)
-        self.executor, self.chunk_size = executor, chunk_size
-        self._sources = {j: Source(group=s.name, scenario=s) for j, (s, _) in enumerate(training.runs)}
+        self.executor, self.tasks = executor, tasks
         self._calls = 0
 
-    def _tasks(self, candidates: Sequence) -> list[tuple[int, int, Task]]:
-        """(candidate, index of its first run, task) of every chunk of the generation."""
-        n = len(self.training.runs)
-        out = []
-        for k, c in enumerate(candidates):
-            setup = Setup(f"candidate-{k}", k, self.spec.kind, None, 1.0, self.rules_update(""), {}, {})
-            for ci, condition in enumerate(self.training.conditions):
-                for group in self.groups():
-                    for start in range(0, len(group), self.chunk_size):
-                        part = group[start:start + self.chunk_size]
-                        runs = tuple((j, None, self.training.runs[j][1]) for j in part)
-                        chunk = Chunk(f"{k:05d}-{ci:04d}-{part[0]:06d}", ci, condition, setup,
-                                      self.spec.closed_loop.preset, {j: self._sources[j] for j in part}, runs)
-                        out.append((k, ci * n, Task(chunk, self.role, c.text)))
-        return out
-
     def metrics(self, candidates: Sequence) -> list[list[dict]]:
-        for c in candidates:
-            if c.document.uses:
-                raise FuzzyRulesError([error("a closed-loop tune of a file with 'use' is not supported yet",
-                                             hint="put the used controllers into the tuned file")])
+        if not candidates:
+            return []
+        refuse_uses(candidates)  # here, before any task goes out
         self._calls += 1
-        tasks = self._tasks(candidates)
-        keys = [f"tune-{os.getpid()}-{id(self):x}-{self._calls}-{i:06d}" for i in range(len(tasks))]
-        where = {task.chunk.key: (k, first) for k, first, task in tasks}
-        out: list[list] = [[None] * self.runs for _ in candidates]
-        for task, rows in self.executor.map(run_task, [t for _, _, t in tasks], keys):
-            k, first = where[task.chunk.key]
-            for (j, _, _), row in zip(task.chunk.runs, rows):
-                if row["error"] is not None:
-                    raise FuzzyRulesError([error(f"a run failed on the cluster: scenario {row['scenario']}, "
-                                                 f"seed {row['seed']}: {row['error']}", code="tune")])
-                out[k][first + j] = {m: row[m] for m in _METRICS}
+        n = max(1, min(len(candidates), self.tasks or self.executor.workers or 1))
+        bounds = [len(candidates) * i // n for i in range(n + 1)]
+        tasks = [Task(self.spec, self.training, tuple(c.text for c in candidates[lo:hi]), lo)
+                 for lo, hi in zip(bounds, bounds[1:]) if hi > lo]
+        keys = [f"tune-{os.getpid()}-{id(self):x}-{self._calls}-{t.first:05d}" for t in tasks]
+        out: list = [None] * len(candidates)
+        for task, runs in self.executor.map(run_task, tasks, keys):
+            out[task.first:task.first + len(runs)] = runs
         return out
-

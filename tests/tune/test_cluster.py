@@ -1,5 +1,5 @@
-"""The closed loop through the sweep engine: the same costs as the in-process lockstep batch, bit for bit, in
-chunks here and on a real 2-worker local cluster; an unreachable scheduler is one line and exit 1."""
+"""The closed loop on the sweep engine's executors: the same costs as the in-process lockstep batch, bit for
+bit, in slices here and on a real 2-worker local cluster; an unreachable scheduler is one line and exit 1."""
 
 from __future__ import annotations
 
@@ -59,7 +59,7 @@ def fuzzy(*args):
     return runner.invoke(app, [str(a) for a in args], env={"NO_COLOR": "1", "COLUMNS": "200"})
 
 
-def test_sweep_chunks_give_the_in_process_costs_bit_for_bit(tmp_path):
+def test_slices_of_a_generation_give_the_in_process_costs_bit_for_bit(tmp_path):
     spec = loads_spec(SPEC, str(tmp_path / "spec.toml"))
     session = Session(spec, SPEC)
     training = session.train.training
@@ -71,11 +71,11 @@ def test_sweep_chunks_give_the_in_process_costs_bit_for_bit(tmp_path):
         np.clip(start + 0.15 * (hi - lo) * rng.standard_normal(len(start)), lo, hi))) for _ in range(3)]
     assert all(c is not None for c in candidates)
     here = session.train.metrics(candidates)
-    chunked = SweepLoop(spec, training, InProcess(), chunk_size=4).metrics(candidates)
+    sliced = SweepLoop(spec, training, InProcess(), tasks=2).metrics(candidates)  # slices of 1 and 2
     keys = ("time_to_capture", "min_clearance", "path_total", "final_distance", "collision", "success")
-    assert [[{k: m[k] for k in keys} for m in runs] for runs in here] == chunked
+    assert [[{k: m[k] for k in keys} for m in runs] for runs in here] == sliced
     costs = session.train.costs(candidates)
-    assert SweepLoop(spec, training, InProcess(), chunk_size=5).costs(candidates) == costs
+    assert SweepLoop(spec, training, InProcess(), tasks=3).costs(candidates) == costs
     assert len(set(costs)) == 3  # three candidates, three costs: the comparison means something
     distances = [m["final_distance"] for m in here[0]]
     assert distances[:9] != distances[9:]  # the two noise levels are two different sets of runs
