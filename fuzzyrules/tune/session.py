@@ -17,6 +17,7 @@ from fuzzyrules.tune.problem import build
 from fuzzyrules.tune.spec import TuneSpec
 
 CHECKPOINT = "checkpoint.pkl"
+LOCAL_ONLY = "--workers and --scheduler run closed-loop tunes: a data fit runs in this process"
 
 
 class TuneError(FuzzyRulesError):
@@ -35,13 +36,20 @@ class Outputs:
 class Session:
     """A tune of `spec` (see `fuzzyrules.tune`)."""
 
-    def __init__(self, spec: TuneSpec, spec_text: str, budget: int | None = None) -> None:
+    def __init__(self, spec: TuneSpec, spec_text: str, budget: int | None = None, executor=None) -> None:
+        """`executor` (entered, `fuzzyrules.study.execute`): the closed loop runs through the sweep engine."""
         self.spec, self.spec_text = spec, spec_text
         self.budget = budget if budget is not None else spec.optimiser.budget
-        self.problem = build(spec, spec_text)
-        self.train, self.heldout = objective.evaluators(spec, spec_text, self.problem)
+        self.problem = _build(spec, spec_text)
+        if executor is not None and spec.closed_loop is None:
+            raise TuneError([error(LOCAL_ONLY, code="tune")])
+        self.train, self.heldout = objective.evaluators(spec, spec_text, self.problem, executor)
         self.digest = spec.digest(self.problem.text)
         self.population = optimise.population_size(self.problem.size, spec.optimiser.population)
+        if spec.optimiser.method == "optuna":
+            from fuzzyrules.tune.optuna_search import require
+
+            require()  # before any evaluation
         if self.budget < self.population:
             raise TuneError([error(f"a budget of {self.budget} evaluations is less than one generation "
                                    f"({self.population} candidates)", hint="raise the budget, or set "
@@ -61,7 +69,7 @@ class Session:
         cost = self.train.costs([first])[0]
         o = self.spec.optimiser
         return optimise.start(self.digest, self.problem.start, self.problem.bounds, o.sigma0, o.seed,
-                              self.population, cost)
+                              self.population, cost, o.method)
 
     def resume(self, data: bytes, where: str) -> optimise.State:
         """The state of a checkpoint of this very spec (budget aside) and rules file."""
@@ -102,6 +110,10 @@ class Session:
         final = fuzzyrules.loads(text, name)
         versions = {"fuzzyrules": fuzzyrules.__version__, "cmaes": cmaes.__version__, "numpy": np.__version__,
                     "matplotlib": matplotlib.__version__}
+        if self.spec.optimiser.method == "optuna":
+            import optuna
+
+            versions["optuna"] = optuna.__version__
         content = report.report(self.spec, problem, state, start_values, tuned_values, costs, summaries, name,
                                 versions, self.budget)
         title = f"{self.spec.controller} ({self.spec.kind.upper()}): {report.objective_text(self.spec)}"
@@ -111,6 +123,27 @@ class Session:
             "convergence.png": _png(report.convergence_figure(state, _short(title))),
             "membership.png": _png(report.membership_figure(problem, start.document, final, _short(title))),
         }, costs, summaries)
+
+
+def _build(spec: TuneSpec, spec_text: str):
+    """`problem.build`; when the spec's entries have problems, those of its scenarios are reported with them."""
+    from fuzzyrules.errors import sort_diagnostics
+    from fuzzyrules.tune.spec import TuneSpecError
+
+    try:
+        return build(spec, spec_text)
+    except TuneSpecError as e:
+        found, sources = list(e.diagnostics), dict(e.sources)
+        if spec.closed_loop is not None:
+            from fuzzyrules.tune.closed import training_set
+
+            for heldout in (False, True):
+                try:
+                    training_set(spec, spec_text, heldout)
+                except TuneSpecError as late:
+                    found += late.diagnostics
+                    sources.update(late.sources)
+        raise TuneSpecError(sort_diagnostics(found), sources) from None
 
 
 def _short(title: str, width: int = 100) -> str:

@@ -10,13 +10,15 @@ import hashlib
 import json
 import re
 import tomllib
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
-from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error
+from fuzzyrules.errors import Diagnostic, FuzzyRulesError, Span, error, sort_diagnostics
 from fuzzyrules.sim.scenario import Finite, NonNegative, Positive, _where
+from fuzzyrules.study.spec import Noise, Random, _listed
 
 Count = Annotated[int, Field(ge=1, le=1_000_000)]
 SECTIONS = ("centres", "widths", "fous", "param")
@@ -96,23 +98,39 @@ class Cost(_Section):
 
 
 class ClosedLoop(_Section):
-    """Closed loop: the tuned file drives the robot (as its attraction controller or avoidance system)."""
+    """Closed loop: the tuned file drives the robot (as its attraction controller or avoidance system).
+
+    The training runs: (scenarios and random layouts) x seeds x every point of the noise grids, the
+    vocabulary of sweep specs (`[[closed_loop.random]]` as `[[scenarios.random]]`, `noise` as `[noise]`)."""
 
     role: Literal["attraction", "avoidance"] = "attraction"
-    scenarios: Annotated[list[str], Field(min_length=1)]
+    scenarios: list[str] = []
+    random: Annotated[list[Random], BeforeValidator(_listed)] = []
     seeds: Seeds = Seeds()
+    noise: Noise = Noise()
     heldout_scenarios: list[str] | None = None  # default: the training scenarios
+    heldout_random: Annotated[list[Random], BeforeValidator(_listed)] | None = None  # default: the training's
     heldout_seeds: Seeds = Seeds(count=8, first=1_000_000)
+    heldout_noise: Noise | None = None  # default: the training's
     t_max: Positive | None = None  # s: shortens every scenario
     preset: Literal["robust", "paper"] = "robust"
-    sensor_noise: NonNegative | None = None
+    sensor_noise: NonNegative | None = None  # one level; `noise` gives grids
     target_noise: NonNegative | None = None
     wheel_slip: NonNegative | None = None
     cost: Cost = Cost()
 
+    @model_validator(mode="after")
+    def _consistent(self):
+        if not (self.scenarios or self.random):
+            raise ValueError("no training scenario: give scenarios or [[closed_loop.random]] tables")
+        for one, grid in (("sensor_noise", "sensor"), ("target_noise", "target"), ("wheel_slip", "wheel_slip")):
+            if getattr(self, one) is not None and getattr(self.noise, grid) is not None:
+                raise ValueError(f"give {one} (one level) or noise.{grid} (a grid), not both")
+        return self
+
 
 class Optimiser(_Section):
-    method: Literal["cmaes"] = "cmaes"  # optuna is not supported yet
+    method: Literal["cmaes", "optuna"] = "cmaes"  # optuna: its TPE sampler, when optuna is installed
     budget: Annotated[int, Field(ge=1, le=10_000_000)] = 200  # evaluations
     population: Annotated[int, Field(ge=2, le=10_000)] | None = None  # default: CMA-ES's 4 + 3 ln n
     sigma0: Annotated[float, Field(gt=0, le=1)] = 0.2
@@ -158,15 +176,18 @@ class TuneSpec(_Section):
 
 
 def where(text: str, path: str, loc: tuple) -> Span:
-    """The line of a key path; `("centres", 1, "mirror")` is looked for in the second `[[centres]]` table."""
+    """The line of a key path; `("centres", 1, "mirror")` is looked for in the second `[[centres]]` table,
+    `("closed_loop", "random", 0, "count")` in the first `[[closed_loop.random]]`."""
     keys = list(loc)
-    if len(keys) >= 2 and isinstance(keys[0], str) and isinstance(keys[1], int):
-        header = re.compile(r"^\s*\[\[\s*" + re.escape(keys[0]) + r"\s*\]\]")
+    n = next((i for i, k in enumerate(keys) if isinstance(k, int)), 0)  # `[[closed_loop.random]]`: 2 keys
+    if n >= 1 and all(isinstance(k, str) for k in keys[:n]):
+        table = r"\s*\.\s*".join(re.escape(k) for k in keys[:n])
+        header = re.compile(r"^\s*\[\[\s*" + table + r"\s*\]\]")
         lines = text.split("\n")
         starts = [i for i, line in enumerate(lines) if header.match(line)]
-        if keys[1] < len(starts):
-            first = starts[keys[1]]
-            rest = [k for k in keys[2:] if isinstance(k, str)]
+        if keys[n] < len(starts):
+            first = starts[keys[n]]
+            rest = [k for k in keys[n + 1:] if isinstance(k, str)]
             key = re.compile(r"^\s*" + re.escape(rest[0]) + r"\s*=") if rest else None
             for i in range(first + 1, len(lines)):
                 if lines[i].lstrip().startswith("["):
@@ -198,8 +219,9 @@ def _diagnostics(exc: ValidationError, text: str, path: str) -> list[Diagnostic]
     return out
 
 
-def loads_spec(text: str, path: str = "<spec>") -> TuneSpec:
-    """Parse and validate a tune spec; raises `TuneSpecError` with every problem located."""
+def loads_spec(text: str, path: str = "<spec>", realise: Callable | None = None) -> TuneSpec:
+    """Parse and validate a tune spec; raises `TuneSpecError` with every problem located. With `realise`
+    (`problem.build`), the problems it finds in the entries given well come with the schema's."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -213,11 +235,41 @@ def loads_spec(text: str, path: str = "<spec>") -> TuneSpec:
     try:
         return TuneSpec.model_validate({**data, "source": path})
     except ValidationError as e:
-        raise TuneSpecError(_diagnostics(e, text, path), {path: text}) from None
+        found, sources = _diagnostics(e, text, path), {path: text}
+        partial = _partial(data, path, [tuple(p["loc"]) for p in e.errors()]) if realise else None
+        if partial is not None:  # all problems at once: the entries given well are realised too
+            try:
+                realise(partial, text)
+            except FuzzyRulesError as late:
+                found += late.diagnostics
+                sources.update(late.sources)
+        raise TuneSpecError(sort_diagnostics(found), sources) from None
 
 
-def load_spec(path: str | Path) -> tuple[TuneSpec, str]:
-    """Read and validate a spec file: (spec, its text)."""
+def _partial(data: dict, path: str, wrong: list[tuple]) -> TuneSpec | None:
+    """The spec of the tables that passed validation (the rules file, the controller and the entries that
+    are well given, a stand-in objective), for `problem.build` to report what it finds in them; None when
+    the rules file or the controller is itself wrong."""
+    top = {w[0] for w in wrong if w}
+    if not isinstance(data, dict) or {"rules", "controller", "kind"} & top or not wrong:
+        return None
+    kept = {k: data[k] for k in ("rules", "controller", "kind") if k in data}
+    for section in SECTIONS:
+        entries = data.get(section)
+        if not isinstance(entries, list) or (section,) in wrong:
+            continue
+        bad = {w[1] for w in wrong if len(w) > 1 and w[0] == section}
+        kept[section] = [entry for k, entry in enumerate(entries) if k not in bad]
+    if not any(kept.get(section) for section in SECTIONS):
+        return None
+    try:
+        return TuneSpec.model_validate({**kept, "data": {"csv": "-"}, "source": path})
+    except ValidationError:
+        return None
+
+
+def load_spec(path: str | Path, realise: Callable | None = None) -> tuple[TuneSpec, str]:
+    """Read and validate a spec file: (spec, its text); `realise` as for `loads_spec`."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -225,4 +277,4 @@ def load_spec(path: str | Path) -> tuple[TuneSpec, str]:
         raise TuneSpecError([error(f"no such tune spec: {p}", code="io")]) from None
     except (OSError, UnicodeDecodeError) as e:
         raise TuneSpecError([error(f"cannot read {p}: {e}", code="io")]) from None
-    return loads_spec(text, str(p)), text
+    return loads_spec(text, str(p), realise), text
