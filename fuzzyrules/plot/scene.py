@@ -21,15 +21,15 @@ from matplotlib.colors import to_rgba
 from matplotlib.patches import Circle, Polygon, Rectangle
 from matplotlib.transforms import offset_copy
 
-from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, TRACK, SimResult
+from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, FOLLOW, TRACK, SimResult
 from fuzzyrules.sim.scenario import Scenario
 
-RUNNING = (ATTRACT, AVOID, TRACK, APPROACH)
+RUNNING = (ATTRACT, AVOID, TRACK, APPROACH, FOLLOW)
 """The modes a robot drives in (the others are terminal)."""
-MODE_COLORS = {ATTRACT: "#1f77b4", AVOID: "#d62728", TRACK: "#2ca02c", APPROACH: "#9467bd"}
-"""Colour of the robot path in each running mode: blue, red, green, purple."""
+MODE_COLORS = {ATTRACT: "#1f77b4", AVOID: "#d62728", TRACK: "#2ca02c", APPROACH: "#9467bd", FOLLOW: "#ff7f0e"}
+"""Colour of the robot path in each running mode: blue, red, green, purple, orange (follow)."""
 OTHER_COLOR = "0.5"
-REACTIVE, DELIBERATIVE = (ATTRACT, AVOID), (TRACK, APPROACH)
+REACTIVE, DELIBERATIVE = (ATTRACT, AVOID, FOLLOW), (TRACK, APPROACH)
 OBSTACLE_FACE, OBSTACLE_EDGE, WALL = "0.72", "0.35", "0.25"
 TARGET_COLOR = "0.1"
 CAPTURE_COLOR = "#ffbf00"

@@ -20,7 +20,7 @@ from fuzzyrules.errors import CompileError, error
 from fuzzyrules.robot.kinematics import saturate_wheels, step_exact, unicycle_to_wheels, wrap
 from fuzzyrules.robot.sensors import SensorModel, read
 from fuzzyrules.robot.world import Worlds, clearance
-from fuzzyrules.sim import noise, robust
+from fuzzyrules.sim import escape, noise, robust
 from fuzzyrules.sim.limits import LIMITS
 from fuzzyrules.sim.metrics import compute_metrics
 from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, DONE, TIMEOUT, TRACK, SimResult
@@ -67,7 +67,7 @@ def check_options(options: Options) -> None:
         raise CompileError(problems)
 
 
-SHARED = ("control", "sliding_mode", "approach", "disturbances", "sensors")
+SHARED = ("control", "sliding_mode", "approach", "disturbances", "sensors", "escape")
 """Scenario sections that every scenario of one lockstep batch must share."""
 
 
@@ -144,6 +144,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
         model = robust.sensor_model(model)
     avoid_since = np.zeros(n)  # robust: when the current avoidance episode began [s]
     filtered = None  # robust: the filtered target position (N, 2)
+    stuck = escape.State.start(n)  # robust: the boundary-following escape's bookkeeping
     smc = sliding_mode.SlidingModeParams(**{k: v for k, v in setup.sliding_mode.model_dump().items()
                                             if v is not None})
     goto = approach.ApproachParams(**setup.approach.model_dump())
@@ -193,6 +194,8 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             before = mode
             mode = _select_robust(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance,
                                   ref.stopped, near, c, ahead, t - avoid_since)
+            mode = escape.select(stuck, mode, running, t, distance, bearing, estimate, model, body.radius,
+                                 setup.escape)
             avoid_since = np.where((mode == AVOID) & (before != AVOID), t, avoid_since)
         else:
             mode = _select(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance, ref.stopped,
@@ -205,6 +208,8 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
                                             np.column_stack([ref.xdot, ref.ydot]), c.period)
             measured = replace(measured, x=filtered[:, 0], y=filtered[:, 1])
         v_r, v_l = _command(mode, pose, measured, finals, fuzzy_wheels, smc, goto, body.wheel_base)
+        if hardened:
+            v_r, v_l = escape.command(mode, v_r, v_l, stuck, estimate, setup.escape, body.radius, body.wheel_base)
         v_r, v_l = saturate_wheels(v_r, v_l, body.wheel_max)
         if hardened:
             v_r, v_l = robust.govern(v_r, v_l, ahead, behind, mode == AVOID, c.period, body.wheel_base)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fuzzyrules.sim.result import APPROACH, AVOID, ATTRACT, COLLIDED, DONE, MODES, TIMEOUT, TRACK, SimResult
+from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, DONE, FOLLOW, MODES, TIMEOUT, TRACK, SimResult
 
 SETTLE = 5.0
 """Seconds after entering the sliding mode from which the tracking error must stay small (the acceptance: < 5 mm)."""
@@ -60,7 +60,7 @@ def compute_metrics(result: SimResult, path: np.ndarray, min_clearance: np.ndarr
         error = np.hypot(pose[:, 0] - target[:, 0], pose[:, 1] - target[:, 1])
         caught = capture_time(t, error, final == DONE)
         settled = tracking & (t >= (track_time or 0.0) + SETTLE) if track_time is not None else tracking & False
-        running = mode[np.isin(mode, (ATTRACT, AVOID, TRACK, APPROACH))]
+        running = mode[np.isin(mode, (ATTRACT, AVOID, TRACK, APPROACH, FOLLOW))]
         out.append({
             "scenario": result.names[i],
             "seed": int(result.seeds[i]),

@@ -6,9 +6,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-MODES = ("attract", "avoid", "track", "approach", "done", "collided", "timeout")
-"""Mode names by code; attract and avoid are reactive, track and approach deliberative."""
-ATTRACT, AVOID, TRACK, APPROACH, DONE, COLLIDED, TIMEOUT = range(7)
+MODES = ("attract", "avoid", "track", "approach", "done", "collided", "timeout", "follow")
+"""Mode names by code; attract, avoid and follow (the robust stack's escape) are reactive, track and approach
+deliberative. Follow came last so that the other codes stay."""
+ATTRACT, AVOID, TRACK, APPROACH, DONE, COLLIDED, TIMEOUT, FOLLOW = range(8)
 TERMINAL = (DONE, COLLIDED, TIMEOUT)
 
 

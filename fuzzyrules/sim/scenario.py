@@ -259,6 +259,26 @@ class Disturbances(_Section):
     wheel_slip: NonNegative = 0.0  # standard deviation of a multiplicative wheel-speed error (0.05 = 5 %)
 
 
+class Escape(_Section):
+    """The robust stack's boundary-following escape (`fuzzyrules.sim.escape`); the paper preset ignores it."""
+
+    enabled: bool = True
+    stall: Positive = 5.0  # s without getting `progress` closer to the target in a reactive mode: follow
+    progress: Positive = 15.0  # mm
+    clearance: Annotated[float, Number, Field(gt=0, lt=60, allow_inf_nan=False)] = 20.0  # mm kept to the boundary
+    speed: Positive = 40.0  # mm/s
+    leave_margin: NonNegative = 10.0  # mm: leave once this much closer than the best distance before following
+    min_follow: NonNegative = 2.0  # s: shortest episode
+    max_follow: Positive = 30.0  # s: longest episode; the next one follows the other side
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if self.min_follow >= self.max_follow:
+            raise ValueError(f"min_follow must be below max_follow, got min_follow={self.min_follow:g} "
+                             f"max_follow={self.max_follow:g}")
+        return self
+
+
 class Scenario(_Section):
     """One simulation setup."""
 
@@ -273,6 +293,7 @@ class Scenario(_Section):
     sliding_mode: SlidingMode = SlidingMode()
     approach: Approach = Approach()
     disturbances: Disturbances = Disturbances()
+    escape: Escape = Escape()
     source: str = Field(default="<scenario>", exclude=True)
 
     def build_world(self) -> RobotWorld:

@@ -1,0 +1,139 @@
+"""Boundary-following escape of the robust stack (issue 14): a Bug-2 / tangent-bug style mode, `follow`.
+
+Reactive avoidance circles or waits in local minima (dense clutter, U-traps). The robot notices it from what
+it senses only (the measured target, the IR ring and its own clock; never the planner's map):
+
+* **Enter** `follow` from attraction or avoidance when the measured distance d to the target has not dropped
+  by `progress` mm for `stall` s while an obstacle is in sight. The episode remembers d_hit, the smallest d
+  since the last reset, and the side s of the boundary to follow: +1 keeps it on the left (sensors 0, 1),
+  -1 on the right (5, 4); the nearer side, else the one that turns toward the target. The side alternates
+  when the previous episode gave up or this one starts no closer than the previous one did.
+* **Follow** the boundary at the clearance c: with the wall distance w = min(d_side, d_diag - DIAG) (a
+  diagonal cone reads a parallel wall about DIAG mm farther than the side cone),
+
+      v = speed,  w_turn = s clip(K (w - c), -W_AWAY, speed / (R + c))
+
+  (toward the boundary at most on the circle of radius R + c around a corner it has lost), and turn away in
+  place (v = 0, w_turn = -s W_AWAY) when the front cones read less than c + FRONT. The safety governor
+  bounds every command as in the other modes; `follow` never reverses.
+* **Leave** to attraction after at least `min_follow` s, once d < d_hit - `leave_margin` and the way toward
+  the target is free: it lies within 90 degrees of the heading and the body could translate toward it by
+  c + FREE mm (the governor's free distance along that bearing). An episode that has not left after
+  `max_follow` s gives up (back to attraction, the next episode on the other side).
+
+Between two episodes lie at least `stall` s, and an episode lasts at least `min_follow` s: the mode cannot
+chatter. The parameters are the scenario's `[escape]` section.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzyrules.robot.kinematics import unicycle_to_wheels
+from fuzzyrules.robot.sensors import SensorModel
+from fuzzyrules.sim import robust
+from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, FOLLOW, TRACK
+from fuzzyrules.sim.scenario import Escape
+
+DIAG = 9.0  # mm: a diagonal (45 deg) cone reads a wall parallel to the heading this much farther than the side one
+FRONT = 10.0  # mm: the front cones closer than clearance + FRONT: turn away in place
+FREE = 20.0  # mm: beyond the clearance, the free translation toward the target that lets the robot leave
+K = 0.05  # rad/s per mm of wall-distance error
+W_AWAY = 2.0  # rad/s: the fastest turn away from the boundary
+
+
+@dataclass
+class State:
+    """Per robot: progress bookkeeping and the current or last episode."""
+
+    mark: np.ndarray  # distance at the last progress [mm]
+    since: np.ndarray  # time of the last progress [s]
+    best: np.ndarray  # smallest distance since the last reset [mm]
+    side: np.ndarray  # +1 boundary on the left, -1 on the right
+    began: np.ndarray  # start of the episode [s]
+    hit: np.ndarray  # d_hit of the episode [mm]
+    last_hit: np.ndarray  # d_hit of the previous episode [mm]
+    flip: np.ndarray  # the next episode follows the other side
+
+    @classmethod
+    def start(cls, n: int) -> State:
+        inf = np.full(n, np.inf)
+        return cls(mark=inf.copy(), since=np.zeros(n), best=inf.copy(), side=np.ones(n), began=np.zeros(n),
+                   hit=inf.copy(), last_hit=inf.copy(), flip=np.zeros(n, dtype=bool))
+
+
+def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: np.ndarray) -> np.ndarray:
+    """(N,) [mm]: how far the body may translate along body angle `angle` (N,), by `robust.free_distance`'s
+    rule on the points the cones of all eight sensors saw, rotated by -angle."""
+    origin, direction = robust._cone(model)
+    p = origin[None, :, None, :] + estimate[:, :, None, None] * direction[None]  # (N, 8, K, 2)
+    c, s = np.cos(angle)[:, None, None], np.sin(angle)[:, None, None]
+    px, py = c * p[..., 0] + s * p[..., 1], -s * p[..., 0] + c * p[..., 1]
+    seen = (estimate < model.d_max - 1e-9)[:, :, None]
+    reach = (radius + robust.MARGIN)[None, :, None]
+    inside = (np.abs(py) < reach) & (px > 0) & seen
+    gap = px - np.sqrt(np.maximum(reach * reach - py * py, 0.0)) - robust.STOP[None, :, None]
+    return np.where(inside, gap, np.inf).min(axis=(1, 2))
+
+
+def select(state: State, mode, running, t: float, distance, bearing, estimate, model: SensorModel, radius: float,
+           params: Escape) -> np.ndarray:
+    """The mode after the escape's enter / leave / give-up rules (module docstring); updates `state`."""
+    if not params.enabled:
+        return mode
+    reactive = running & np.isin(mode, (ATTRACT, AVOID))
+    following = running & (mode == FOLLOW)
+    # progress bookkeeping in the reactive modes; the deliberative ones reset it
+    state.best = np.where(reactive, np.minimum(state.best, distance), state.best)
+    gained = reactive & (distance < state.mark - params.progress)
+    deliberative = running & np.isin(mode, (TRACK, APPROACH))
+    reset = gained | deliberative | ~np.isfinite(state.mark)
+    state.mark = np.where(reset, distance, state.mark)
+    state.since = np.where(reset, t, state.since)
+    state.best = np.where(deliberative, distance, state.best)
+
+    seen = estimate[:, :6].min(axis=1) < model.d_max - 1e-9
+    enter = reactive & (t - state.since >= params.stall) & seen
+    left, right = estimate[:, :2].min(axis=1), estimate[:, 4:6].min(axis=1)
+    by_sensors = np.where(left < right, 1.0, np.where(right < left, -1.0, -np.where(bearing >= 0, 1.0, -1.0)))
+    again = state.flip | (state.best >= state.last_hit - params.leave_margin)
+    side = np.where(again & np.isfinite(state.last_hit), -state.side, by_sensors)
+    state.side = np.where(enter, side, state.side)
+    state.hit = np.where(enter, state.best, state.hit)
+    state.began = np.where(enter, t, state.began)
+    state.flip = np.where(enter, False, state.flip)
+
+    length = t - state.began
+    toward = free_along(estimate, model, radius, bearing)
+    leave = (following & (length >= params.min_follow) & (distance < state.hit - params.leave_margin)
+             & (np.abs(bearing) <= np.pi / 2) & (toward >= params.clearance + FREE))
+    give_up = following & ~leave & (length >= params.max_follow)
+    out_now = leave | give_up
+    state.last_hit = np.where(out_now, state.hit, state.last_hit)
+    state.flip = np.where(give_up, True, state.flip)
+    state.mark = np.where(out_now, distance, state.mark)
+    state.best = np.where(out_now, distance, state.best)
+    state.since = np.where(out_now, t, state.since)
+    new = np.where(enter, FOLLOW, mode)
+    return np.where(out_now, ATTRACT, new)
+
+
+def command(mode, v_r, v_l, state: State, estimate, params: Escape, radius: float, wheel_base: float):
+    """The wheel speeds with the boundary-following law (module docstring) for the robots in `follow`."""
+    on = mode == FOLLOW
+    if not on.any():
+        return v_r, v_l
+    s = state.side
+    rows = np.arange(len(s))
+    d_side = estimate[rows, np.where(s > 0, 0, 5)]
+    d_diag = estimate[rows, np.where(s > 0, 1, 4)]
+    wall = np.minimum(d_side, d_diag - DIAG)
+    c = params.clearance
+    turn = s * np.clip(K * (wall - c), -W_AWAY, params.speed / (radius + c))
+    blocked = estimate[:, 2:4].min(axis=1) < c + FRONT
+    v = np.where(blocked, 0.0, params.speed)
+    turn = np.where(blocked, -s * W_AWAY, turn)
+    f_r, f_l = unicycle_to_wheels(v, turn, wheel_base)
+    return np.where(on, f_r, v_r), np.where(on, f_l, v_l)
