@@ -42,6 +42,12 @@ FRONT = 10.0  # mm: the front cones closer than clearance + FRONT: turn away in 
 FREE = 20.0  # mm: beyond the clearance, the free translation toward the target that lets the robot leave
 K = 0.05  # rad/s per mm of wall-distance error
 W_AWAY = 2.0  # rad/s: the fastest turn away from the boundary
+LOST = 1.5  # s: an episode whose front and side sensors saw nothing this long has lost its boundary: it ends
+import os
+SIDE = os.environ.get("ESC_SIDE", "target")
+LOST = float(os.environ.get("ESC_LOST", LOST))
+GROW = os.environ.get("ESC_GROW", "0") == "1"
+CAPTURE = os.environ.get("ESC_CAPTURE", "0") == "1"
 
 
 @dataclass
@@ -56,12 +62,15 @@ class State:
     hit: np.ndarray  # d_hit of the episode [mm]
     last_hit: np.ndarray  # d_hit of the previous episode [mm]
     flip: np.ndarray  # the next episode follows the other side
+    seen_at: np.ndarray  # last time a front or side sensor saw something [s]
+    tries: np.ndarray  # episodes that gave up so far
 
     @classmethod
     def start(cls, n: int) -> State:
         inf = np.full(n, np.inf)
         return cls(mark=inf.copy(), since=np.zeros(n), best=inf.copy(), side=np.ones(n), began=np.zeros(n),
-                   hit=inf.copy(), last_hit=inf.copy(), flip=np.zeros(n, dtype=bool))
+                   hit=inf.copy(), last_hit=inf.copy(), flip=np.zeros(n, dtype=bool), seen_at=np.zeros(n),
+                   tries=np.zeros(n))
 
 
 def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: np.ndarray) -> np.ndarray:
@@ -79,8 +88,9 @@ def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: n
 
 
 def select(state: State, mode, running, t: float, distance, bearing, estimate, model: SensorModel, radius: float,
-           params: Escape) -> np.ndarray:
+           params: Escape, capture: float) -> np.ndarray:
     """The mode after the escape's enter / leave / give-up rules (module docstring); updates `state`."""
+    params = _tmp(params)
     if not params.enabled:
         return mode
     reactive = running & np.isin(mode, (ATTRACT, AVOID))
@@ -97,31 +107,40 @@ def select(state: State, mode, running, t: float, distance, bearing, estimate, m
     seen = estimate[:, :6].min(axis=1) < model.d_max - 1e-9
     enter = reactive & (t - state.since >= params.stall) & seen
     left, right = estimate[:, :2].min(axis=1), estimate[:, 4:6].min(axis=1)
-    by_sensors = np.where(left < right, 1.0, np.where(right < left, -1.0, -np.where(bearing >= 0, 1.0, -1.0)))
+    first = -np.where(bearing >= 0, 1.0, -1.0) if SIDE == "target" else np.where(
+        left < right, 1.0, np.where(right < left, -1.0, -np.where(bearing >= 0, 1.0, -1.0)))
     again = state.flip | (state.best >= state.last_hit - params.leave_margin)
-    side = np.where(again & np.isfinite(state.last_hit), -state.side, by_sensors)
+    side = np.where(again & np.isfinite(state.last_hit), -state.side, first)
     state.side = np.where(enter, side, state.side)
     state.hit = np.where(enter, state.best, state.hit)
     state.began = np.where(enter, t, state.began)
     state.flip = np.where(enter, False, state.flip)
+    state.seen_at = np.where(enter | seen, t, state.seen_at)
 
     length = t - state.began
     toward = free_along(estimate, model, radius, bearing)
     leave = (following & (length >= params.min_follow) & (distance < state.hit - params.leave_margin)
-             & (np.abs(bearing) <= np.pi / 2) & (toward >= params.clearance + FREE))
-    give_up = following & ~leave & (length >= params.max_follow)
-    out_now = leave | give_up
+             & (np.abs(bearing) <= np.pi / 2) & (toward >= np.minimum(params.clearance + FREE, distance)))
+    lost = following & (t - state.seen_at >= LOST)
+    longest = params.max_follow * (2.0 ** state.tries if GROW else 1.0)
+    give_up = following & ~leave & ((length >= longest) | lost)
+    state.tries = np.where(give_up & ~lost, state.tries + 1, state.tries)
+    clear = (running & np.isin(mode, (ATTRACT, AVOID, FOLLOW)) & (distance < capture)
+             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance)) if CAPTURE else np.zeros_like(leave)
+    out_now = leave | give_up | (clear & following)
     state.last_hit = np.where(out_now, state.hit, state.last_hit)
     state.flip = np.where(give_up, True, state.flip)
     state.mark = np.where(out_now, distance, state.mark)
     state.best = np.where(out_now, distance, state.best)
     state.since = np.where(out_now, t, state.since)
     new = np.where(enter, FOLLOW, mode)
-    return np.where(out_now, ATTRACT, new)
+    new = np.where(out_now, ATTRACT, new)
+    return np.where(clear, TRACK, new)
 
 
 def command(mode, v_r, v_l, state: State, estimate, params: Escape, radius: float, wheel_base: float):
     """The wheel speeds with the boundary-following law (module docstring) for the robots in `follow`."""
+    params = _tmp(params)
     on = mode == FOLLOW
     if not on.any():
         return v_r, v_l
@@ -137,3 +156,8 @@ def command(mode, v_r, v_l, state: State, estimate, params: Escape, radius: floa
     turn = np.where(blocked, -s * W_AWAY, turn)
     f_r, f_l = unicycle_to_wheels(v, turn, wheel_base)
     return np.where(on, f_r, v_r), np.where(on, f_l, v_l)
+
+
+def _tmp(params):
+    import json
+    return params.model_copy(update=json.loads(os.environ.get("ESC", "{}")))
