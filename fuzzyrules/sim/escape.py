@@ -42,6 +42,8 @@ FRONT = 10.0  # mm: the front cones closer than clearance + FRONT: turn away in 
 FREE = 20.0  # mm: beyond the clearance, the free translation toward the target that lets the robot leave
 K = 0.05  # rad/s per mm of wall-distance error
 W_AWAY = 2.0  # rad/s: the fastest turn away from the boundary
+AHEAD = 5.0  # mm: the governor's free distance ahead below which the follower turns away in place (else it
+# would stand still: the governor stops a translation that a side or diagonal cone sees blocked)
 LOST = 1.5  # s: an episode whose front and side sensors saw nothing this long has lost its boundary: it ends
 import os
 SIDE = os.environ.get("ESC_SIDE", "target")
@@ -138,7 +140,7 @@ def select(state: State, mode, running, t: float, distance, bearing, estimate, m
     return np.where(clear, TRACK, new)
 
 
-def command(mode, v_r, v_l, state: State, estimate, params: Escape, radius: float, wheel_base: float):
+def command(mode, v_r, v_l, state: State, estimate, ahead, params: Escape, radius: float, wheel_base: float):
     """The wheel speeds with the boundary-following law (module docstring) for the robots in `follow`."""
     params = _tmp(params)
     on = mode == FOLLOW
@@ -151,7 +153,7 @@ def command(mode, v_r, v_l, state: State, estimate, params: Escape, radius: floa
     wall = np.minimum(d_side, d_diag - DIAG)
     c = params.clearance
     turn = s * np.clip(K * (wall - c), -W_AWAY, params.speed / (radius + c))
-    blocked = estimate[:, 2:4].min(axis=1) < c + FRONT
+    blocked = (estimate[:, 2:4].min(axis=1) < c + FRONT) | (ahead < AHEAD)
     v = np.where(blocked, 0.0, params.speed)
     turn = np.where(blocked, -s * W_AWAY, turn)
     f_r, f_l = unicycle_to_wheels(v, turn, wheel_base)

@@ -209,7 +209,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             measured = replace(measured, x=filtered[:, 0], y=filtered[:, 1])
         v_r, v_l = _command(mode, pose, measured, finals, fuzzy_wheels, smc, goto, body.wheel_base)
         if hardened:
-            v_r, v_l = escape.command(mode, v_r, v_l, stuck, estimate, setup.escape, body.radius, body.wheel_base)
+            v_r, v_l = escape.command(mode, v_r, v_l, stuck, estimate, ahead, setup.escape, body.radius, body.wheel_base)
         v_r, v_l = saturate_wheels(v_r, v_l, body.wheel_max)
         if hardened:
             v_r, v_l = robust.govern(v_r, v_l, ahead, behind, mode == AVOID, c.period, body.wheel_base)
