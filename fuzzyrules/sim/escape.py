@@ -1,28 +1,36 @@
 """Boundary-following escape of the robust stack (issue 14): a Bug-2 / tangent-bug style mode, `follow`.
 
 Reactive avoidance circles or waits in local minima (dense clutter, U-traps). The robot notices it from what
-it senses only (the measured target, the IR ring and its own clock; never the planner's map):
+it senses only (the measured target, the IR ring, its clock; never the planner's map):
 
-* **Enter** `follow` from attraction or avoidance when the measured distance d to the target has not dropped
-  by `progress` mm for `stall` s while an obstacle is in sight. The episode remembers d_hit, the smallest d
-  since the last reset, and the side s of the boundary to follow: +1 keeps it on the left (sensors 0, 1),
-  -1 on the right (5, 4); the nearer side, else the one that turns toward the target. The side alternates
-  when the previous episode gave up or this one starts no closer than the previous one did.
+* **Enter** `follow` from attraction or avoidance when the robot has not moved `progress` mm toward the
+  measured target (the sum over ticks of its odometric displacement along the target's direction, which a
+  target moving away does not hide) for `stall` s while a front or side sensor sees something. The episode remembers d_hit,
+  the smallest d since the last reset, and the side s of the boundary: +1 keeps it on the left (sensors 0,
+  1), -1 on the right (5, 4); the robot goes round on the target's side (s = -sign(bearing)). The side
+  alternates when the previous episode gave up or this one starts no closer than the previous one did.
 * **Follow** the boundary at the clearance c: with the wall distance w = min(d_side, d_diag - DIAG) (a
   diagonal cone reads a parallel wall about DIAG mm farther than the side cone),
 
       v = speed,  w_turn = s clip(K (w - c), -W_AWAY, speed / (R + c))
 
-  (toward the boundary at most on the circle of radius R + c around a corner it has lost), and turn away in
-  place (v = 0, w_turn = -s W_AWAY) when the front cones read less than c + FRONT. The safety governor
-  bounds every command as in the other modes; `follow` never reverses.
+  (toward the boundary at most on the circle of radius R + c round a corner it has lost), and turn away in
+  place (v = 0, w_turn = -s W_AWAY) when the front cones read less than c + FRONT or the governor's free
+  distance ahead is below AHEAD. The safety governor bounds every command as in the other modes; `follow`
+  never reverses.
 * **Leave** to attraction after at least `min_follow` s, once d < d_hit - `leave_margin` and the way toward
   the target is free: it lies within 90 degrees of the heading and the body could translate toward it by
-  c + FREE mm (the governor's free distance along that bearing). An episode that has not left after
-  `max_follow` s gives up (back to attraction, the next episode on the other side).
+  min(c + FREE, d) (the governor's rule for the free distance, along that bearing: `free_along`).
+* **Give up** (back to attraction, the next episode on the other side) after max_follow 2^k s, k the
+  episodes given up so far (short escapes first: in clutter a long one wanders off; a U-trap needs a long
+  one), or when no front or side sensor has seen anything for LOST s (the boundary is lost).
+* **Capture on a clear way**: a reactive or following robot within the capture distance of the target
+  switches to tracking when the way to it is free over the whole distance, even with an obstacle beside it
+  (the paper's selection captures only with no obstacle within `d_on`: a target beside a disc was never
+  caught).
 
-Between two episodes lie at least `stall` s, and an episode lasts at least `min_follow` s: the mode cannot
-chatter. The parameters are the scenario's `[escape]` section.
+Between an episode's end and the next one lie at least `stall` s: the mode cannot chatter. The parameters
+are the scenario's `[escape]` section.
 """
 
 from __future__ import annotations
@@ -44,19 +52,16 @@ K = 0.05  # rad/s per mm of wall-distance error
 W_AWAY = 2.0  # rad/s: the fastest turn away from the boundary
 AHEAD = 5.0  # mm: the governor's free distance ahead below which the follower turns away in place (else it
 # would stand still: the governor stops a translation that a side or diagonal cone sees blocked)
+PASSAGE = 40.0  # mm: both sides nearer than this with the front free is a passage: the robot creeps on
 LOST = 1.5  # s: an episode whose front and side sensors saw nothing this long has lost its boundary: it ends
-import os
-SIDE = os.environ.get("ESC_SIDE", "target")
-LOST = float(os.environ.get("ESC_LOST", LOST))
-GROW = os.environ.get("ESC_GROW", "0") == "1"
-CAPTURE = os.environ.get("ESC_CAPTURE", "0") == "1"
 
 
 @dataclass
 class State:
     """Per robot: progress bookkeeping and the current or last episode."""
 
-    mark: np.ndarray  # distance at the last progress [mm]
+    gain: np.ndarray  # how far the robot moved toward the measured target since the last progress [mm]
+    prev: np.ndarray  # (N, 2) position at the previous tick [mm]
     since: np.ndarray  # time of the last progress [s]
     best: np.ndarray  # smallest distance since the last reset [mm]
     side: np.ndarray  # +1 boundary on the left, -1 on the right
@@ -70,7 +75,7 @@ class State:
     @classmethod
     def start(cls, n: int) -> State:
         inf = np.full(n, np.inf)
-        return cls(mark=inf.copy(), since=np.zeros(n), best=inf.copy(), side=np.ones(n), began=np.zeros(n),
+        return cls(gain=np.zeros(n), prev=np.full((n, 2), np.nan), since=np.zeros(n), best=inf.copy(), side=np.ones(n), began=np.zeros(n),
                    hit=inf.copy(), last_hit=inf.copy(), flip=np.zeros(n, dtype=bool), seen_at=np.zeros(n),
                    tries=np.zeros(n))
 
@@ -89,28 +94,32 @@ def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: n
     return np.where(inside, gap, np.inf).min(axis=(1, 2))
 
 
-def select(state: State, mode, running, t: float, distance, bearing, estimate, model: SensorModel, radius: float,
-           params: Escape, capture: float) -> np.ndarray:
+def select(state: State, mode, running, t: float, pose, distance, bearing, estimate, model: SensorModel,
+           radius: float, params: Escape, capture: float) -> np.ndarray:
     """The mode after the escape's enter / leave / give-up rules (module docstring); updates `state`."""
-    params = _tmp(params)
     if not params.enabled:
         return mode
     reactive = running & np.isin(mode, (ATTRACT, AVOID))
     following = running & (mode == FOLLOW)
     # progress bookkeeping in the reactive modes; the deliberative ones reset it
     state.best = np.where(reactive, np.minimum(state.best, distance), state.best)
-    gained = reactive & (distance < state.mark - params.progress)
+    toward_target = pose[:, 2] + bearing
+    step = np.nan_to_num((pose[:, 0] - state.prev[:, 0]) * np.cos(toward_target)
+                         + (pose[:, 1] - state.prev[:, 1]) * np.sin(toward_target))
+    state.prev = pose[:, :2].copy()
+    state.gain = state.gain + np.where(reactive, step, 0.0)
     deliberative = running & np.isin(mode, (TRACK, APPROACH))
-    reset = gained | deliberative | ~np.isfinite(state.mark)
-    state.mark = np.where(reset, distance, state.mark)
+    reset = (reactive & (state.gain >= params.progress)) | deliberative
+    state.gain = np.where(reset, 0.0, state.gain)
     state.since = np.where(reset, t, state.since)
     state.best = np.where(deliberative, distance, state.best)
 
     seen = estimate[:, :6].min(axis=1) < model.d_max - 1e-9
-    enter = reactive & (t - state.since >= params.stall) & seen
-    left, right = estimate[:, :2].min(axis=1), estimate[:, 4:6].min(axis=1)
-    first = -np.where(bearing >= 0, 1.0, -1.0) if SIDE == "target" else np.where(
-        left < right, 1.0, np.where(right < left, -1.0, -np.where(bearing >= 0, 1.0, -1.0)))
+    # between two obstacles with the front free (a passage) creeping on is the way: no escape there
+    passage = ((estimate[:, :2].min(axis=1) < PASSAGE) & (estimate[:, 4:6].min(axis=1) < PASSAGE)
+               & (estimate[:, 2:4].min(axis=1) >= params.clearance + FRONT))
+    enter = reactive & (t - state.since >= params.stall) & seen & ~passage
+    first = -np.where(bearing >= 0, 1.0, -1.0)  # go round on the target's side: the boundary on the other
     again = state.flip | (state.best >= state.last_hit - params.leave_margin)
     side = np.where(again & np.isfinite(state.last_hit), -state.side, first)
     state.side = np.where(enter, side, state.side)
@@ -124,15 +133,15 @@ def select(state: State, mode, running, t: float, distance, bearing, estimate, m
     leave = (following & (length >= params.min_follow) & (distance < state.hit - params.leave_margin)
              & (np.abs(bearing) <= np.pi / 2) & (toward >= np.minimum(params.clearance + FREE, distance)))
     lost = following & (t - state.seen_at >= LOST)
-    longest = params.max_follow * (2.0 ** state.tries if GROW else 1.0)
+    longest = params.max_follow * 2.0 ** state.tries
     give_up = following & ~leave & ((length >= longest) | lost)
     state.tries = np.where(give_up & ~lost, state.tries + 1, state.tries)
     clear = (running & np.isin(mode, (ATTRACT, AVOID, FOLLOW)) & (distance < capture)
-             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance)) if CAPTURE else np.zeros_like(leave)
+             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance))
     out_now = leave | give_up | (clear & following)
     state.last_hit = np.where(out_now, state.hit, state.last_hit)
     state.flip = np.where(give_up, True, state.flip)
-    state.mark = np.where(out_now, distance, state.mark)
+    state.gain = np.where(out_now, 0.0, state.gain)
     state.best = np.where(out_now, distance, state.best)
     state.since = np.where(out_now, t, state.since)
     new = np.where(enter, FOLLOW, mode)
@@ -142,7 +151,6 @@ def select(state: State, mode, running, t: float, distance, bearing, estimate, m
 
 def command(mode, v_r, v_l, state: State, estimate, ahead, params: Escape, radius: float, wheel_base: float):
     """The wheel speeds with the boundary-following law (module docstring) for the robots in `follow`."""
-    params = _tmp(params)
     on = mode == FOLLOW
     if not on.any():
         return v_r, v_l
@@ -158,8 +166,3 @@ def command(mode, v_r, v_l, state: State, estimate, ahead, params: Escape, radiu
     turn = np.where(blocked, -s * W_AWAY, turn)
     f_r, f_l = unicycle_to_wheels(v, turn, wheel_base)
     return np.where(on, f_r, v_r), np.where(on, f_l, v_l)
-
-
-def _tmp(params):
-    import json
-    return params.model_copy(update=json.loads(os.environ.get("ESC", "{}")))

@@ -263,13 +263,13 @@ class Escape(_Section):
     """The robust stack's boundary-following escape (`fuzzyrules.sim.escape`); the paper preset ignores it."""
 
     enabled: bool = True
-    stall: Positive = 5.0  # s without getting `progress` closer to the target in a reactive mode: follow
+    stall: Positive = 3.0  # s without getting `progress` closer to the target in a reactive mode: follow
     progress: Positive = 15.0  # mm
     clearance: Annotated[float, Number, Field(gt=0, lt=60, allow_inf_nan=False)] = 20.0  # mm kept to the boundary
     speed: Positive = 40.0  # mm/s
     leave_margin: NonNegative = 10.0  # mm: leave once this much closer than the best distance before following
     min_follow: NonNegative = 2.0  # s: shortest episode
-    max_follow: Positive = 30.0  # s: longest episode; the next one follows the other side
+    max_follow: Positive = 6.0  # s: longest first episode, doubled after each one that gave up
 
     @model_validator(mode="after")
     def _ordered(self):

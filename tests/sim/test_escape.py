@@ -1,0 +1,140 @@
+"""The robust stack's boundary-following escape (`fuzzyrules.sim.escape`): its geometry and law, the
+`[escape]` settings' located errors, a U-trap that the reactive stack cannot leave and the escape solves,
+and no chatter between the modes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fuzzyrules.robot.sensors import SensorModel
+from fuzzyrules.sim import escape, robust
+from fuzzyrules.sim.families import layout
+from fuzzyrules.sim.loop import Options, simulate
+from fuzzyrules.sim.result import FOLLOW, TRACK
+from fuzzyrules.sim.scenario import Escape, ScenarioError, loads_scenario
+
+MODEL = robust.sensor_model(SensorModel())
+FAR = MODEL.d_max
+
+
+def test_free_along_the_heading_is_the_governors_free_distance_ahead():
+    """With the back pair seeing nothing, the translation along angle 0 is the governor's `ahead`."""
+    rng = np.random.default_rng(3)
+    estimate = np.where(rng.random((50, 8)) < 0.5, rng.uniform(0.0, FAR, (50, 8)), FAR)
+    estimate[:, 6:] = FAR
+    ahead, _ = robust.free_distance(estimate, MODEL, 35.0)
+    assert np.array_equal(escape.free_along(estimate, MODEL, 35.0, np.zeros(50)), ahead)
+
+
+def test_free_along_sees_a_wall_on_its_own_side_only():
+    estimate = np.full((1, 8), FAR)
+    estimate[0, 0] = 10.0  # the left side sensor (90 deg) reads a wall 10 mm away
+    left = escape.free_along(estimate, MODEL, 35.0, np.array([np.pi / 2]))
+    right = escape.free_along(estimate, MODEL, 35.0, np.array([-np.pi / 2]))
+    # the point straight out of the sensor lies at R sin 68 deg + 10 along +y; the grown body (R + 2) meets
+    # it after that minus R + 2, less STOP; the cone's other rays can only lie nearer
+    axis = 35 * np.sin(np.radians(68)) + 10.0 - 37.0 - robust.STOP[0]
+    assert 0 < left[0] <= axis + 1e-9 and right[0] == np.inf
+
+
+def _command(side, **seen):
+    estimate = np.full((1, 8), FAR)
+    for key, value in seen.items():
+        estimate[0, int(key[1:])] = value
+    state = escape.State.start(1)
+    state.side = np.array([float(side)])
+    params = Escape()
+    v_r, v_l = escape.command(np.array([FOLLOW]), np.zeros(1), np.zeros(1), state, estimate, np.array([np.inf]),
+                              params, 35.0, 53.0)
+    return (v_r[0] + v_l[0]) / 2, (v_r[0] - v_l[0]) / 53.0
+
+
+@pytest.mark.parametrize("side", [1, -1])
+def test_the_follower_keeps_its_boundary_at_the_clearance(side):
+    params = Escape()
+    near, far = params.clearance - 8.0, params.clearance + 8.0
+    j = 0 if side > 0 else 5
+    v, w = _command(side, **{f"d{j}": far})
+    assert v == params.speed and w * side == pytest.approx(escape.K * 8.0)  # too far: turns toward it
+    v, w = _command(side, **{f"d{j}": near})
+    assert v == params.speed and w * side == pytest.approx(-escape.K * 8.0)  # too near: turns away
+    v, w = _command(side)
+    assert w * side == pytest.approx(params.speed / (35.0 + params.clearance))  # lost: rounds the corner
+    v, w = _command(side, d2=params.clearance, d3=FAR)
+    assert v == 0.0 and w * side == -escape.W_AWAY  # blocked ahead: turns away in place
+
+
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ("clearance = 60.0", "escape.clearance: Input should be less than 60"),
+        ("stall = true", "escape.stall: Input should be a valid number, not a boolean"),
+        ("stall = -1.0", "escape.stall: Input should be greater than 0"),
+        ("min_follow = 8.0\nmax_follow = 4.0", "min_follow must be below max_follow"),
+        ("speed = 1e400", "escape.speed"),
+        ("side = 1", "escape.side: unknown key"),
+    ],
+)
+def test_bad_escape_settings_are_located(text, needle):
+    source = f'name = "t"\n[target]\nkind = "circle"\ncenter = [200.0, 200.0]\nradius = 80.0\n[escape]\n{text}\n'
+    with pytest.raises(ScenarioError) as info:
+        loads_scenario(source, "bad.toml")
+    found = [(d.span.line if d.span else None, d.message) for d in info.value.diagnostics]
+    assert any(needle in message and line is not None and line >= 7 for line, message in found), found
+
+
+def _u_trap():
+    """The first u_trap layout whose target the planner can reach: a U between robot and target."""
+    return next(lay for lay in (layout("u_trap", seed) for seed in range(20)) if lay.feasible)
+
+
+@pytest.fixture(scope="module")
+def u_trap_runs():
+    lay = _u_trap()
+    off = lay.scenario.model_copy(update={"escape": Escape(enabled=False)})
+    return lay, {kind: (simulate([off], [lay.seed], Options(kind=kind)),
+                        simulate([lay.scenario], [lay.seed], Options(kind=kind))) for kind in ("t1", "it2")}
+
+
+@pytest.mark.parametrize("kind", ["t1", "it2"])
+def test_the_escape_solves_a_u_trap_the_reactive_stack_cannot_leave(u_trap_runs, kind):
+    lay, runs = u_trap_runs
+    without, with_escape = runs[kind]
+    assert without.metrics[0]["outcome"] == "timeout" and FOLLOW not in without.mode
+    m = with_escape.metrics[0]
+    assert m["outcome"] == "done" and m["min_clearance"] > 0, m
+    mode = with_escape.mode[:, 0]
+    assert (mode == FOLLOW).any() and (mode == TRACK).any()
+    # it left the boundary for good outside the box around the U's three walls
+    walls = np.array(lay.scenario.world.rectangles)[:, :4]
+    x0, x1 = (walls[:, 0] - walls[:, 2] / 2).min(), (walls[:, 0] + walls[:, 2] / 2).max()
+    y0, y1 = (walls[:, 1] - walls[:, 3] / 2).min(), (walls[:, 1] + walls[:, 3] / 2).max()
+    x, y = with_escape.pose[np.flatnonzero(mode == FOLLOW)[-1] + 1, 0, :2]
+    assert not (x0 < x < x1 and y0 < y < y1), (x, y)
+
+
+def _episodes(mode, t):
+    """(start, end) times of the follow episodes in one robot's mode log."""
+    on = np.concatenate([[False], mode == FOLLOW, [False]])
+    edges = np.flatnonzero(np.diff(on.astype(int)))
+    return [(t[a], t[min(b, len(t) - 1)]) for a, b in zip(edges[::2], edges[1::2])]
+
+
+def test_no_chatter_between_follow_and_the_reactive_modes(u_trap_runs):
+    """Between the end of a follow episode and the start of the next lie at least `stall` s, so at most one
+    episode per `stall` s; every mode switch of the runs comes at most once per controller period."""
+    lay, runs = u_trap_runs
+    extra = [layout("clutter_30", seed) for seed in (0, 7)]
+    stall = Escape().stall
+    for kind in ("t1", "it2"):
+        result = simulate([x.scenario for x in extra], [x.seed for x in extra], Options(kind=kind))
+        logs = [(result.mode[:, i], result.t) for i in range(len(extra))] + [(runs[kind][1].mode[:, 0],
+                                                                                 runs[kind][1].t)]
+        for mode, t in logs:
+            episodes = _episodes(mode, t)
+            assert episodes
+            gaps = [b[0] - a[1] for a, b in zip(episodes, episodes[1:])]
+            assert all(g >= stall - 1e-9 for g in gaps), gaps
+            assert len(episodes) <= t[-1] / stall + 1
+        assert not any(m["collision"] for m in result.metrics)
