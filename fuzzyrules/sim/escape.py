@@ -24,10 +24,6 @@ it senses only (the measured target, the IR ring, its clock; never the planner's
 * **Give up** (back to attraction, the next episode on the other side) after max_follow 2^k s, k the
   episodes given up so far (short escapes first: in clutter a long one wanders off; a U-trap needs a long
   one), or when no front or side sensor has seen anything for LOST s (the boundary is lost).
-* **Capture on a clear way**: a reactive or following robot within the capture distance of the target
-  switches to tracking when the way to it is free over the whole distance, even with an obstacle beside it
-  (the paper's selection captures only with no obstacle within `d_on`: a target beside a disc was never
-  caught).
 
 Between an episode's end and the next one lie at least `stall` s: the mode cannot chatter. The parameters
 are the scenario's `[escape]` section.
@@ -95,7 +91,7 @@ def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: n
 
 
 def select(state: State, mode, running, t: float, pose, distance, bearing, estimate, model: SensorModel,
-           radius: float, params: Escape, capture: float) -> np.ndarray:
+           radius: float, params: Escape) -> np.ndarray:
     """The mode after the escape's enter / leave / give-up rules (module docstring); updates `state`."""
     if not params.enabled:
         return mode
@@ -136,17 +132,14 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     longest = params.max_follow * 2.0 ** state.tries
     give_up = following & ~leave & ((length >= longest) | lost)
     state.tries = np.where(give_up & ~lost, state.tries + 1, state.tries)
-    clear = (running & np.isin(mode, (ATTRACT, AVOID, FOLLOW)) & (distance < capture)
-             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance))
-    out_now = leave | give_up | (clear & following)
+    out_now = leave | give_up
     state.last_hit = np.where(out_now, state.hit, state.last_hit)
     state.flip = np.where(give_up, True, state.flip)
     state.gain = np.where(out_now, 0.0, state.gain)
     state.best = np.where(out_now, distance, state.best)
     state.since = np.where(out_now, t, state.since)
     new = np.where(enter, FOLLOW, mode)
-    new = np.where(out_now, ATTRACT, new)
-    return np.where(clear, TRACK, new)
+    return np.where(out_now, ATTRACT, new)
 
 
 def command(mode, v_r, v_l, state: State, estimate, ahead, params: Escape, radius: float, wheel_base: float):
