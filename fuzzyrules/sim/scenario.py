@@ -262,8 +262,8 @@ class Disturbances(_Section):
 class Escape(_Section):
     """The robust stack's boundary-following escape (`fuzzyrules.sim.escape`); the paper preset ignores it."""
 
-    enabled: bool = True
-    stall: Positive = 5.0  # s without getting `progress` closer to the target in a reactive mode: follow
+    enabled: Annotated[bool, Field(strict=True)] = True  # true or false, not 1
+    stall: Positive = 5.0  # s without moving `progress` toward the measured target (reactive modes): follow
     progress: Positive = 15.0  # mm
     clearance: Annotated[float, Number, Field(gt=0, lt=60, allow_inf_nan=False)] = 20.0  # mm kept to the boundary
     speed: Positive = 40.0  # mm/s

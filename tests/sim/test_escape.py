@@ -74,6 +74,7 @@ def test_the_follower_keeps_its_boundary_at_the_clearance(side):
         ("min_follow = 8.0\nmax_follow = 4.0", "min_follow must be below max_follow"),
         ("speed = 1e400", "escape.speed"),
         ("side = 1", "escape.side: unknown key"),
+        ("enabled = 1", "escape.enabled: Input should be a valid boolean"),
     ],
 )
 def test_bad_escape_settings_are_located(text, needle):
@@ -81,7 +82,7 @@ def test_bad_escape_settings_are_located(text, needle):
     with pytest.raises(ScenarioError) as info:
         loads_scenario(source, "bad.toml")
     found = [(d.span.line if d.span else None, d.message) for d in info.value.diagnostics]
-    assert any(needle in message and line is not None and line >= 7 for line, message in found), found
+    assert any(needle in message and line is not None and line >= 6 for line, message in found), found  # 6: [escape]
 
 
 def _u_trap():
