@@ -52,6 +52,24 @@ PASSAGE = 40.0  # mm: both sides nearer than this with the front free is a passa
 LOST = 1.5  # s: an episode whose front and side sensors saw nothing this long has lost its boundary: it ends
 
 
+@dataclass(frozen=True)
+class Params:
+    """Each robot's `[escape]` settings as (N,) arrays (robots of one batch may differ in them)."""
+
+    enabled: np.ndarray
+    stall: np.ndarray
+    progress: np.ndarray
+    clearance: np.ndarray
+    speed: np.ndarray
+    leave_margin: np.ndarray
+    min_follow: np.ndarray
+    max_follow: np.ndarray
+
+    @classmethod
+    def of(cls, settings: list[Escape]) -> Params:
+        return cls(**{name: np.array([getattr(e, name) for e in settings]) for name in Escape.model_fields})
+
+
 @dataclass
 class State:
     """Per robot: progress bookkeeping and the current or last episode."""
@@ -91,10 +109,8 @@ def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: n
 
 
 def select(state: State, mode, running, t: float, pose, distance, bearing, estimate, model: SensorModel,
-           radius: float, params: Escape) -> np.ndarray:
+           radius: float, params: Params) -> np.ndarray:
     """The mode after the escape's enter / leave / give-up rules (module docstring); updates `state`."""
-    if not params.enabled:
-        return mode
     reactive = running & np.isin(mode, (ATTRACT, AVOID))
     following = running & (mode == FOLLOW)
     # progress bookkeeping in the reactive modes; the deliberative ones reset it
@@ -114,7 +130,7 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     # between two obstacles with the front free (a passage) creeping on is the way: no escape there
     passage = ((estimate[:, :2].min(axis=1) < PASSAGE) & (estimate[:, 4:6].min(axis=1) < PASSAGE)
                & (estimate[:, 2:4].min(axis=1) >= params.clearance + FRONT))
-    enter = reactive & (t - state.since >= params.stall) & seen & ~passage
+    enter = reactive & params.enabled & (t - state.since >= params.stall) & seen & ~passage
     first = -np.where(bearing >= 0, 1.0, -1.0)  # go round on the target's side: the boundary on the other
     again = state.flip | (state.best >= state.last_hit - params.leave_margin)
     side = np.where(again & np.isfinite(state.last_hit), -state.side, first)
@@ -142,7 +158,7 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     return np.where(out_now, ATTRACT, new)
 
 
-def command(mode, v_r, v_l, state: State, estimate, ahead, params: Escape, radius: float, wheel_base: float):
+def command(mode, v_r, v_l, state: State, estimate, ahead, params: Params, radius: float, wheel_base: float):
     """The wheel speeds with the boundary-following law (module docstring) for the robots in `follow`."""
     on = mode == FOLLOW
     if not on.any():

@@ -67,7 +67,7 @@ def check_options(options: Options) -> None:
         raise CompileError(problems)
 
 
-SHARED = ("control", "sliding_mode", "approach", "disturbances", "sensors", "escape")
+SHARED = ("control", "sliding_mode", "approach", "disturbances", "sensors")
 """Scenario sections that every scenario of one lockstep batch must share."""
 
 
@@ -145,6 +145,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
     avoid_since = np.zeros(n)  # robust: when the current avoidance episode began [s]
     filtered = None  # robust: the filtered target position (N, 2)
     stuck = escape.State.start(n)  # robust: the boundary-following escape's bookkeeping
+    escaping = escape.Params.of([s.escape for s in scenarios])
     smc = sliding_mode.SlidingModeParams(**{k: v for k, v in setup.sliding_mode.model_dump().items()
                                             if v is not None})
     goto = approach.ApproachParams(**setup.approach.model_dump())
@@ -195,7 +196,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             mode = _select_robust(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance,
                                   ref.stopped, near, c, ahead, t - avoid_since)
             mode = escape.select(stuck, mode, running, t, pose, distance, bearing, estimate, model, body.radius,
-                                 setup.escape)
+                                 escaping)
             avoid_since = np.where((mode == AVOID) & (before != AVOID), t, avoid_since)
         else:
             mode = _select(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance, ref.stopped,
@@ -209,7 +210,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             measured = replace(measured, x=filtered[:, 0], y=filtered[:, 1])
         v_r, v_l = _command(mode, pose, measured, finals, fuzzy_wheels, smc, goto, body.wheel_base)
         if hardened:
-            v_r, v_l = escape.command(mode, v_r, v_l, stuck, estimate, ahead, setup.escape, body.radius, body.wheel_base)
+            v_r, v_l = escape.command(mode, v_r, v_l, stuck, estimate, ahead, escaping, body.radius, body.wheel_base)
         v_r, v_l = saturate_wheels(v_r, v_l, body.wheel_max)
         if hardened:
             v_r, v_l = robust.govern(v_r, v_l, ahead, behind, mode == AVOID, c.period, body.wheel_base)

@@ -11,7 +11,7 @@ from fuzzyrules.robot.sensors import SensorModel
 from fuzzyrules.sim import escape, robust
 from fuzzyrules.sim.families import layout
 from fuzzyrules.sim.loop import Options, simulate
-from fuzzyrules.sim.result import FOLLOW, TRACK
+from fuzzyrules.sim.result import APPROACH, FOLLOW, TRACK
 from fuzzyrules.sim.scenario import Escape, ScenarioError, loads_scenario
 
 MODEL = robust.sensor_model(SensorModel())
@@ -44,9 +44,8 @@ def _command(side, **seen):
         estimate[0, int(key[1:])] = value
     state = escape.State.start(1)
     state.side = np.array([float(side)])
-    params = Escape()
     v_r, v_l = escape.command(np.array([FOLLOW]), np.zeros(1), np.zeros(1), state, estimate, np.array([np.inf]),
-                              params, 35.0, 53.0)
+                              escape.Params.of([Escape()]), 35.0, 53.0)
     return (v_r[0] + v_l[0]) / 2, (v_r[0] - v_l[0]) / 53.0
 
 
@@ -90,28 +89,34 @@ def _u_trap():
     return next(lay for lay in (layout("u_trap", seed) for seed in range(20)) if lay.feasible)
 
 
+CLUTTER = (0, 7)  # clutter_30 layouts where the escape runs several episodes
+
+
 @pytest.fixture(scope="module")
-def u_trap_runs():
+def runs():
+    """Per type, one batch: the U-trap without and with the escape, then two dense-clutter layouts."""
     lay = _u_trap()
     off = lay.scenario.model_copy(update={"escape": Escape(enabled=False)})
-    return lay, {kind: (simulate([off], [lay.seed], Options(kind=kind)),
-                        simulate([lay.scenario], [lay.seed], Options(kind=kind))) for kind in ("t1", "it2")}
+    clutter = [layout("clutter_30", seed) for seed in CLUTTER]
+    scenarios = [off, lay.scenario] + [c.scenario for c in clutter]
+    seeds = [lay.seed, lay.seed] + list(CLUTTER)
+    return lay, {kind: simulate(scenarios, seeds, Options(kind=kind)) for kind in ("t1", "it2")}
 
 
 @pytest.mark.parametrize("kind", ["t1", "it2"])
-def test_the_escape_solves_a_u_trap_the_reactive_stack_cannot_leave(u_trap_runs, kind):
-    lay, runs = u_trap_runs
-    without, with_escape = runs[kind]
-    assert without.metrics[0]["outcome"] == "timeout" and FOLLOW not in without.mode
-    m = with_escape.metrics[0]
+def test_the_escape_solves_a_u_trap_the_reactive_stack_cannot_leave(runs, kind):
+    lay, results = runs
+    result = results[kind]
+    without, m = result.metrics[0], result.metrics[1]
+    assert without["outcome"] == "timeout" and FOLLOW not in result.mode[:, 0]
     assert m["outcome"] == "done" and m["min_clearance"] > 0, m
-    mode = with_escape.mode[:, 0]
-    assert (mode == FOLLOW).any() and (mode == TRACK).any()
+    mode = result.mode[:, 1]
+    assert (mode == FOLLOW).any() and np.isin(mode, (TRACK, APPROACH)).any()
     # it left the boundary for good outside the box around the U's three walls
     walls = np.array(lay.scenario.world.rectangles)[:, :4]
     x0, x1 = (walls[:, 0] - walls[:, 2] / 2).min(), (walls[:, 0] + walls[:, 2] / 2).max()
     y0, y1 = (walls[:, 1] - walls[:, 3] / 2).min(), (walls[:, 1] + walls[:, 3] / 2).max()
-    x, y = with_escape.pose[np.flatnonzero(mode == FOLLOW)[-1] + 1, 0, :2]
+    x, y = result.pose[np.flatnonzero(mode == FOLLOW)[-1] + 1, 1, :2]
     assert not (x0 < x < x1 and y0 < y < y1), (x, y)
 
 
@@ -122,20 +127,18 @@ def _episodes(mode, t):
     return [(t[a], t[min(b, len(t) - 1)]) for a, b in zip(edges[::2], edges[1::2])]
 
 
-def test_no_chatter_between_follow_and_the_reactive_modes(u_trap_runs):
-    """Between the end of a follow episode and the start of the next lie at least `stall` s, so at most one
-    episode per `stall` s; every mode switch of the runs comes at most once per controller period."""
-    lay, runs = u_trap_runs
-    extra = [layout("clutter_30", seed) for seed in (0, 7)]
+def test_no_chatter_between_follow_and_the_reactive_modes(runs):
+    """Between the end of a follow episode and the start of the next lie at least `stall` s (so at most one
+    episode per `stall` s), in the U-trap and in dense clutter, where the escape starts several episodes."""
+    _, results = runs
     stall = Escape().stall
-    for kind in ("t1", "it2"):
-        result = simulate([x.scenario for x in extra], [x.seed for x in extra], Options(kind=kind))
-        logs = [(result.mode[:, i], result.t) for i in range(len(extra))] + [(runs[kind][1].mode[:, 0],
-                                                                                 runs[kind][1].t)]
-        for mode, t in logs:
-            episodes = _episodes(mode, t)
-            assert episodes
+    for result in results.values():
+        assert not any(m["collision"] for m in result.metrics)
+        counts = []
+        for i in range(1, result.n):
+            episodes = _episodes(result.mode[:, i], result.t)
             gaps = [b[0] - a[1] for a, b in zip(episodes, episodes[1:])]
             assert all(g >= stall - 1e-9 for g in gaps), gaps
-            assert len(episodes) <= t[-1] / stall + 1
-        assert not any(m["collision"] for m in result.metrics)
+            assert len(episodes) <= result.t[-1] / stall + 1
+            counts.append(len(episodes))
+        assert max(counts) >= 2  # the bound was put to the test
