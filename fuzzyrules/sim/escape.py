@@ -5,9 +5,11 @@ it senses only (the measured target, the IR ring, its clock; never the planner's
 
 * **Enter** `follow` from attraction or avoidance when the robot has not moved `progress` mm toward the
   measured target (the sum over ticks of its odometric displacement along the target's direction, which a
-  target moving away does not hide) for `stall` s while a front or side sensor sees something. The episode remembers d_hit,
-  the smallest d since the last reset, and the side s of the boundary: +1 keeps it on the left (sensors 0,
-  1), -1 on the right (5, 4); the robot goes round on the target's side (s = -sign(bearing)). The side
+  target moving away does not hide) for `stall` s while a front or side sensor sees something, unless it is
+  in a passage (both sides nearer than PASSAGE, the front free: creeping on is the way). The episode
+  remembers d_hit, the smallest measured distance d to the target since the last reset, and the side s of
+  the boundary: +1 keeps it on the left (sensors 0, 1), -1 on the right (5, 4); the robot goes round on the
+  target's side (s = -sign(bearing)). The side
   alternates when the previous episode gave up or this one starts no closer than the previous one did.
 * **Follow** the boundary at the clearance c: with the wall distance w = min(d_side, d_diag - DIAG) (a
   diagonal cone reads a parallel wall about DIAG mm farther than the side cone),
@@ -22,7 +24,7 @@ it senses only (the measured target, the IR ring, its clock; never the planner's
   the target is free: it lies within 90 degrees of the heading and the body could translate toward it by
   min(c + FREE, d) (the governor's rule for the free distance, along that bearing: `free_along`).
 * **Give up** (back to attraction, the next episode on the other side) after max_follow 2^k s, k the
-  episodes given up so far (short escapes first: in clutter a long one wanders off; a U-trap needs a long
+  episodes that ran out of time so far (short escapes first: in clutter a long one wanders off; a U-trap needs a long
   one), or when no front or side sensor has seen anything for LOST s (the boundary is lost).
 
 Between an episode's end and the next one lie at least `stall` s: the mode cannot chatter. The parameters
@@ -89,7 +91,8 @@ class State:
     @classmethod
     def start(cls, n: int) -> State:
         inf = np.full(n, np.inf)
-        return cls(gain=np.zeros(n), prev=np.full((n, 2), np.nan), since=np.zeros(n), best=inf.copy(), side=np.ones(n), began=np.zeros(n),
+        return cls(gain=np.zeros(n), prev=np.full((n, 2), np.nan), since=np.zeros(n), best=inf.copy(),
+                   side=np.ones(n), began=np.zeros(n),
                    hit=inf.copy(), last_hit=inf.copy(), flip=np.zeros(n, dtype=bool), seen_at=np.zeros(n),
                    tries=np.zeros(n))
 
