@@ -20,7 +20,7 @@ from fuzzyrules.plot.scene import (
     MODE_COLORS, OTHER_COLOR, PATH_WIDTH, RUNNING, TARGET_COLOR, Run, axes_size, color_of, draw_world, limits,
     setup_axes,
 )
-from fuzzyrules.sim.result import MODES, SimResult
+from fuzzyrules.sim.result import FOLLOW, MODES, SimResult
 from fuzzyrules.sim.scenario import Scenario
 
 GIF_BOX, GIF_DPI = (4.6, 3.8), 80
@@ -75,7 +75,8 @@ def save_gif(result: SimResult, scenario: Scenario, index: int, path, *, fps: fl
     ax.plot(*tp[-1], marker="s", markersize=9, markerfacecolor="none", markeredgecolor=TARGET_COLOR, zorder=2)
     setup_axes(ax, xlim, ylim)
     ax.set_title(f"{scenario.name}: {run.kind.upper()}-FLS", fontsize=10)
-    modes = [Line2D([], [], color=MODE_COLORS[m], linewidth=PATH_WIDTH, label=MODES[m]) for m in RUNNING]
+    modes = [Line2D([], [], color=MODE_COLORS[m], linewidth=PATH_WIDTH, label=MODES[m]) for m in RUNNING
+             if m != FOLLOW or FOLLOW in run.mode]
     fig.legend(handles=modes, loc="outside lower center", ncols=4, fontsize=8, frameon=False)
 
     trail = LineCollection([], linewidths=2.0, capstyle="round", zorder=3)

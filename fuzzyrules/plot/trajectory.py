@@ -26,18 +26,18 @@ from fuzzyrules.plot.scene import (
     TARGET_COLOR, TEXT_HEIGHT, TEXT_WIDTH, Run, axes_size, draw_run, draw_world, limits, mode_segments,
     setup_axes, text_box,
 )
-from fuzzyrules.sim.result import MODES, SimResult
+from fuzzyrules.sim.result import FOLLOW, MODES, SimResult
 from fuzzyrules.sim.scenario import Scenario
 
 __all__ = ["GIF_MAX_FRAMES", "MODE_COLORS", "RUNNING", "comparison_figure", "gif_frames", "legend_handles",
            "mode_segments", "save_gif", "trajectory_figure"]
 
 
-def legend_handles(scenario: Scenario, snapshots: bool = False) -> list:
-    """The legend entries of a trajectory figure: the four modes, the markers and the robot body (and the
-    snapshots)."""
+def legend_handles(scenario: Scenario, snapshots: bool = False, follow: bool = False) -> list:
+    """The legend entries of a trajectory figure: the four modes (and the robust stack's `follow` when a run
+    used it), the markers and the robot body (and the snapshots)."""
     handles = [Line2D([], [], color=MODE_COLORS[m], linewidth=PATH_WIDTH, label=f"robot: {MODES[m]}")
-               for m in RUNNING]
+               for m in RUNNING if follow or m != FOLLOW]
     handles += [
         Line2D([], [], linestyle=(0, (5, 3)), color=TARGET_COLOR, linewidth=1.3, label="target path"),
         Line2D([], [], marker="o", markersize=8, markerfacecolor="white", markeredgecolor=TARGET_COLOR,
@@ -93,8 +93,8 @@ def trajectory_figure(result: SimResult, scenario: Scenario, index: int = 0, *, 
     draw_world(ax, scenario)
     draw_run(ax, run, scenario, snapshots, (xlim[1] - xlim[0]) / (72 * w))
     setup_axes(ax, xlim, ylim)
-    fig.legend(handles=legend_handles(scenario, snapshots > 0), loc="outside lower center", ncols=4,
-               fontsize=8.5, frameon=False)
+    fig.legend(handles=legend_handles(scenario, snapshots > 0, FOLLOW in run.mode), loc="outside lower center",
+               ncols=4, fontsize=8.5, frameon=False)
     text_box(ax, run.metrics, "right")
     ax.set_title(title if title is not None else _default_title(run, scenario), fontsize=11)
     return fig
@@ -140,7 +140,7 @@ def comparison_figure(results: Sequence[SimResult], scenario: Scenario, labels: 
         text_box(box, run.metrics, "inside")
     for ax in axes[1:]:
         ax.set_ylabel("")
-    fig.legend(handles=legend_handles(scenario, snapshots > 0), loc="outside lower center",
-               ncols=min(7, 2 * n), fontsize=8.5, frameon=False)
+    fig.legend(handles=legend_handles(scenario, snapshots > 0, any(FOLLOW in r.mode for r in runs)),
+               loc="outside lower center", ncols=min(7, 2 * n), fontsize=8.5, frameon=False)
     fig.suptitle(title if title is not None else scenario.name, fontsize=12)
     return fig
