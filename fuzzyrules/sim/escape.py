@@ -112,7 +112,7 @@ def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: n
 
 
 def select(state: State, mode, running, t: float, pose, distance, bearing, estimate, model: SensorModel,
-           radius: float, params: Params, ahead, stopped, capture: float) -> np.ndarray:
+           radius: float, params: Params) -> np.ndarray:
     """The mode after the escape's enter / leave / give-up rules (module docstring); updates `state`."""
     reactive = running & np.isin(mode, (ATTRACT, AVOID))
     following = running & (mode == FOLLOW)
@@ -151,20 +151,14 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     longest = params.max_follow * 2.0 ** state.tries
     give_up = following & ~leave & ((length >= longest) | lost)
     state.tries = np.where(give_up & ~lost, state.tries + 1, state.tries)
-    # a stopped target within the capture distance with the way to it free: approach it, obstacle beside or not
-    # (and not where tracking would hand back to avoidance at once: `_select_robust`'s `blocked`)
-    blocked = (ahead < robust.D_BLOCK) & (distance > ahead + robust.D_BLOCK)
-    clear = (running & params.enabled & np.isin(mode, (ATTRACT, AVOID, FOLLOW)) & stopped & (distance < capture)
-             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance) & ~blocked)
-    out_now = leave | give_up | (clear & following)
+    out_now = leave | give_up
     state.last_hit = np.where(out_now, state.hit, state.last_hit)
     state.flip = np.where(give_up, True, state.flip)
     state.gain = np.where(out_now, 0.0, state.gain)
     state.best = np.where(out_now, distance, state.best)
     state.since = np.where(out_now, t, state.since)
     new = np.where(enter, FOLLOW, mode)
-    new = np.where(out_now, ATTRACT, new)
-    return np.where(clear, APPROACH, new)
+    return np.where(out_now, ATTRACT, new)
 
 
 def command(mode, v_r, v_l, state: State, estimate, ahead, params: Params, radius: float, wheel_base: float):

@@ -196,7 +196,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             mode = _select_robust(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance,
                                   ref.stopped, near, c, ahead, t - avoid_since)
             mode = escape.select(stuck, mode, running, t, pose, distance, bearing, estimate, model, body.radius,
-                                 escaping, ahead, ref.stopped, c.d_track)
+                                 escaping)
             avoid_since = np.where((mode == AVOID) & (before != AVOID), t, avoid_since)
         else:
             mode = _select(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance, ref.stopped,
