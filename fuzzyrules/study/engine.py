@@ -16,7 +16,6 @@ from pathlib import Path
 from fuzzyrules.errors import error
 from fuzzyrules.study import manifest as manifests
 from fuzzyrules.study.plan import Plan, make_plan
-from fuzzyrules.study.runs import run_chunk
 from fuzzyrules.study.spec import Spec
 from fuzzyrules.study.store import FolderStore, MemoryStore, StudyError, write_atomic
 
@@ -50,7 +49,7 @@ class FailFast(StudyError):
     """--fail-fast: a run failed, and the study stopped."""
 
 
-def _failures(rows: list[dict]) -> list[Failure]:
+def _failures(rows) -> list[Failure]:
     return [Failure(r["condition"], r["group"], r["scenario"], r["variant"], r["seed"], r["error"])
             for r in rows if r["error"] is not None]
 
@@ -70,13 +69,13 @@ def execute(plan: Plan, store, executor, *, force: bool = False, fail_fast: bool
     finished = plan.runs - sum(len(c.runs) for c in todo)
     if progress is not None:
         progress(finished, plan.runs)
-    for chunk, rows in executor.map(run_chunk, todo, [f"chunk-{digest[:10]}-{c.key}" for c in todo]):
-        store.write_chunk(chunk.key, rows)
+    for chunk, result in executor.map(store.task(digest), todo, [f"chunk-{digest[:10]}-{c.key}" for c in todo]):
+        failed = store.receive(chunk, result)
         outcome.ran += 1
         finished += len(chunk.runs)
         if progress is not None:
             progress(finished, plan.runs)
-        if fail_fast and (failed := _failures(rows)):
+        if fail_fast and (failed := _failures(failed)):
             executor.cancel()
             f = failed[0]
             raise FailFast([error(f"run failed: scenario {f.scenario}, variant {f.variant}, seed {f.seed} "

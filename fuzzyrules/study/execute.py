@@ -1,10 +1,16 @@
-"""Executors: where the chunks run. The same task (`fuzzyrules.study.runs.run_chunk`) either way.
+"""Executors: where the chunks run. The same task (the store's: `fuzzyrules.study.task.run_into` for a
+folder) either way.
 
 * `InProcess`: one after the other in this process (`fuzzy compare`: no cluster to start, nothing to wait for).
 * `Dask`: a `dask.distributed` cluster, a local one of worker processes (one per core by default) or a
-  running one at a scheduler address. Dask re-runs the tasks of a worker that dies (the nanny restarts it);
-  results come back to this process, which writes them, so workers need not see the output folder (they
-  do need the scenario and .rules files, at the same paths: a shared file system).
+  running one at a scheduler address. Dask re-runs the tasks of a worker that dies (the nanny restarts it).
+  Workers write their chunk files themselves where they see the output folder, else send the bytes back
+  (`fuzzyrules.study.task`); they need the scenario and .rules files at the same paths (a shared file system).
+
+The local cluster runs with Dask's housekeeping slowed down (`QUIET`): this process hosts the scheduler and
+the nannies, and on a 2-core machine their default polling (event-loop ticks every 20 ms, memory checks
+every 100 ms, system monitors every 500 ms, the workers' profiler every 10 ms) took about a tenth of a core
+from the two workers.
 """
 
 from __future__ import annotations
@@ -16,6 +22,17 @@ from collections.abc import Callable, Iterable, Iterator
 
 from fuzzyrules.errors import error
 from fuzzyrules.study.store import StudyError
+
+
+QUIET = {
+    "distributed.worker.profile.enabled": False,  # a stack sample every 10 ms in each worker
+    "distributed.worker.memory.monitor-interval": "1s",  # the nannies' memory checks of their workers
+    "distributed.admin.tick.interval": "500ms",  # each server's event-loop health check
+    "distributed.admin.tick.cycle": "5s",
+    "distributed.admin.system-monitor.interval": "5s",  # psutil samples of every server (dashboard plots)
+    "distributed.admin.system-monitor.disk": False,
+}
+"""Dask settings of the local cluster: the same scheduling and fault tolerance, less polling."""
 
 
 class InProcess:
@@ -50,6 +67,7 @@ class Dask:
         self.connect_timeout = connect_timeout
         self.want_dashboard = dashboard
         self.client = self.cluster = None
+        self._quiet = None
         self.dashboard: str | None = None
         self.note: str | None = None
         self._futures: list = []
@@ -73,10 +91,16 @@ class Dask:
         if self.want_dashboard and not bokeh:
             self.note = "no dashboard: it needs bokeh (pip install 'bokeh>=3.1')"
         address = ":0" if self.want_dashboard and bokeh else None
-        # one single-threaded process per core: the simulator is numpy-bound and holds the GIL in between
-        self.cluster = LocalCluster(n_workers=self.wanted, threads_per_worker=1, processes=True,
-                                    dashboard_address=address, silence_logs=logging.CRITICAL)
-        self.client = Client(self.cluster)
+        import dask
+
+        self._quiet = dask.config.set(QUIET)  # read by the scheduler, the nannies and the workers they start
+        try:  # one single-threaded process per core: the simulator is numpy-bound, holding the GIL in between
+            self.cluster = LocalCluster(n_workers=self.wanted, threads_per_worker=1, processes=True,
+                                        dashboard_address=address, silence_logs=logging.CRITICAL)
+            self.client = Client(self.cluster)
+        except BaseException:
+            self.__exit__()
+            raise
         self.dashboard = self.client.dashboard_link if address else None
         return self
 
@@ -86,6 +110,9 @@ class Dask:
             self.client.close()
         if self.cluster is not None:
             self.cluster.close()
+        if self._quiet is not None:
+            self._quiet.__exit__(None, None, None)
+        self.client = self.cluster = self._quiet = None
 
     def map(self, fn: Callable, tasks: Iterable, keys: Iterable[str]) -> Iterator[tuple[object, object]]:
         """(task, fn(task)) as the workers finish them; a task of a lost worker is run again elsewhere."""

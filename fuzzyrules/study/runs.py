@@ -8,10 +8,11 @@ non-finite pose or path, is a row with its `error` and no metrics.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
-from fuzzyrules.sim.loop import Options, simulate
+from fuzzyrules.sim.loop import Options, _avoidance_path, simulate
 from fuzzyrules.study.plan import Chunk, apply, layout
 
 COLUMNS: dict[str, str] = {
@@ -78,8 +79,36 @@ def _describe(e: BaseException) -> str:
     return f"{type(e).__name__}: {e}"
 
 
+_LOADED: dict[str, tuple[dict[str, str], object]] = {}
+"""This process's rules files: path -> (the text of every file it read, `use`d ones included; the Document)."""
+
+
+def _document(path) -> object | None:
+    """The checked Document of `path`, parsed once per process while none of its files changes; None when it
+    does not load (the simulator then loads it itself and raises the located error for the run's row)."""
+    from fuzzyrules.loader import _read_text, read
+
+    key = str(path)
+    if key in _LOADED:
+        sources, document = _LOADED[key]
+        if all((_read_text(Path(name))[0] or "").removeprefix("\ufeff") == text for name, text in sources.items()):
+            return document
+    loaded = read(path)
+    if not loaded.ok:
+        _LOADED.pop(key, None)
+        return None
+    _LOADED[key] = (loaded.sources, loaded.document)
+    return loaded.document
+
+
 def _batch(scenarios, seeds, options):
-    result = simulate(scenarios, seeds, options)
+    # a worker runs many chunks of the same rules files: parse and check them once, not once a chunk
+    documents = {}
+    for s in scenarios:
+        for path in (s.rules_path("attraction"), _avoidance_path(s, options.preset)):
+            if str(path) not in documents and (document := _document(path)) is not None:
+                documents[str(path)] = document
+    result = simulate(scenarios, seeds, options, documents=documents)
     return result, scenarios[0].control.dt
 
 

@@ -59,6 +59,11 @@ def _parquet(t: pa.Table) -> bytes:
     return sink.getvalue().to_pybytes()
 
 
+def chunk_bytes(rows: list[dict]) -> bytes:
+    """A chunk file's bytes: the same wherever they are made (a worker or the command)."""
+    return _parquet(table(rows))
+
+
 class MemoryStore:
     """Chunks held in memory (`fuzzy compare`: nothing on disk until its own files, all at once)."""
 
@@ -71,8 +76,16 @@ class MemoryStore:
     def done(self) -> set[str]:
         return set(self.chunks)
 
-    def write_chunk(self, key: str, rows: list[dict]) -> None:
-        self.chunks[key] = table(rows)
+    def task(self, digest: str):
+        """What runs a chunk: its rows come back here."""
+        from fuzzyrules.study.runs import run_chunk
+
+        return run_chunk
+
+    def receive(self, chunk, rows: list[dict]) -> list[dict]:
+        """Keep a finished chunk; returns its failed rows."""
+        self.chunks[chunk.key] = table(rows)
+        return [r for r in rows if r["error"] is not None]
 
     def runs(self, keys: list[str]) -> pa.Table:
         return pa.concat_tables([self.chunks[k] for k in keys]) if keys else table([])
@@ -94,6 +107,8 @@ class FolderStore:
             shutil.rmtree(self.folder, ignore_errors=True)
             for name in OUTPUTS:
                 (self.out / name).unlink(missing_ok=True)
+        for stale in self.folder.glob(".*.tmp"):  # a worker killed while writing a chunk file
+            stale.unlink(missing_ok=True)
         mine = {"digest": digest, "chunk_size": chunk_size}
         if self.plan.exists():
             try:
@@ -120,8 +135,19 @@ class FolderStore:
     def done(self) -> set[str]:
         return {p.stem for p in self.folder.glob("*.parquet")}
 
-    def write_chunk(self, key: str, rows: list[dict]) -> None:
-        write_atomic(self._path(key), _parquet(table(rows)))
+    def task(self, digest: str):
+        """What runs a chunk: the worker writes its file itself (`fuzzyrules.study.task`)."""
+        from functools import partial
+
+        from fuzzyrules.study.task import run_into
+
+        return partial(run_into, folder=str(self.folder.resolve()), digest=digest)
+
+    def receive(self, chunk, ack) -> list[dict]:
+        """A chunk's acknowledgement: write its bytes if the worker could not; returns its failed rows."""
+        if ack.data is not None:
+            write_atomic(self._path(chunk.key), ack.data)
+        return list(ack.failed)
 
     def assemble(self, keys: list[str]) -> Path:
         """runs.parquet from the chunk files in key order, in row groups of `ROW_GROUP` (atomic)."""
