@@ -16,6 +16,7 @@ import argparse
 import logging
 import os
 import resource
+import statistics
 import sys
 import tempfile
 import time
@@ -23,6 +24,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
+
+from fuzzyrules.study.plan import CHUNK_SIZE  # noqa: E402
 
 SPEC = """name = "bench"
 [[scenarios.random]]
@@ -48,26 +52,44 @@ def _plan(folder: Path, layouts: int, t_max: float, chunk_size: int, first: int 
     return make_plan(spec, text, chunk_size), text
 
 
-def timed(workers: int, layouts: int, t_max: float, chunk_size: int) -> tuple[float, float, float]:
-    """(seconds, runs/s, robot-steps/s) of one sweep on a warm local cluster of `workers` processes."""
-    from distributed import LocalCluster
+def _cpu(executor) -> dict:
+    """CPU seconds so far of this process (scheduler, nannies, client) and of each worker."""
+    return {"client": time.process_time(), **executor.client.run(time.process_time)}
 
+
+def timed(workers: int, layouts: int, t_max: float, chunk_size: int) -> dict:
+    """One sweep on a warm local cluster of `workers` processes, the one `fuzzy sweep` starts (`execute.Dask`).
+
+    Times the chunks (from the first progress call to the last: what the workers share) and the whole
+    sweep (plus assembling runs.parquet, the summary and the figures, which this process does alone after
+    the last chunk), and the CPU seconds of this process and of the workers while the chunks ran.
+    """
     from fuzzyrules.study.engine import sweep
     from fuzzyrules.study.execute import Dask
 
-    with tempfile.TemporaryDirectory() as tmp, LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-            silence_logs=logging.CRITICAL) as cluster:
+    with tempfile.TemporaryDirectory() as tmp, Dask(workers=workers, dashboard=False) as executor:
         folder = Path(tmp)
         warm, text = _plan(folder, 2 * workers, t_max, 2, first=10**6)  # every worker loads the kernels
-        with Dask(scheduler=cluster.scheduler_address) as executor:
-            sweep(warm, text, folder / "warm", executor)
-            plan, text = _plan(folder, layouts, t_max, chunk_size)
-            start = time.perf_counter()
-            outcome = sweep(plan, text, folder / "out", executor)
-            seconds = time.perf_counter() - start
-        steps = sum(s or 0 for s in outcome.runs.column("steps").to_pylist())
-        return seconds, plan.runs / seconds, steps / seconds
+        sweep(warm, text, folder / "warm", executor)
+        plan, text = _plan(folder, layouts, t_max, chunk_size)
+        marks: list[float] = []
+        cpu: list[dict] = []
+
+        def progress(done: int, total: int) -> None:
+            if done in (0, total):
+                cpu.append(_cpu(executor))
+            marks.append(time.perf_counter())
+
+        start = time.perf_counter()
+        outcome = sweep(plan, text, folder / "out", executor, progress=progress)
+        whole = time.perf_counter() - start
+    chunks = marks[-1] - marks[0]
+    steps = sum(s or 0 for s in outcome.runs.column("steps").to_pylist())
+    used = {k: cpu[1][k] - cpu[0][k] for k in cpu[0]}
+    return {"workers": workers, "runs": plan.runs, "chunks": len(plan.chunks), "chunk_seconds": chunks,
+            "seconds": whole, "runs_per_s": plan.runs / chunks, "steps_per_s": steps / chunks,
+            "whole_runs_per_s": plan.runs / whole, "client_cpu": used.pop("client"),
+            "worker_cpu": sum(used.values()), "load": os.getloadavg()[0]}
 
 
 def memory(runs: int, workers: int, t_max: float, chunk_size: int) -> None:
@@ -92,26 +114,34 @@ def memory(runs: int, workers: int, t_max: float, chunk_size: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--layouts", type=int, default=96, help="random layouts (x2 variants = runs)")
+    parser.add_argument("--layouts", type=int, default=256, help="random layouts (x2 variants = runs)")
     parser.add_argument("--t-max", type=float, default=4.0, help="seconds simulated per run")
-    parser.add_argument("--chunk-size", type=int, default=16)
+    parser.add_argument("--chunk-size", type=int, default=CHUNK_SIZE)
+    parser.add_argument("--rounds", type=int, default=2, help="alternated 1-worker and 2-worker sweeps")
     parser.add_argument("--memory", type=int, metavar="RUNS", help="measure the peak memory of a sweep of RUNS")
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
-    os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
     print(f"cpu: {os.cpu_count()} cores; load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.memory:
-        memory(args.memory, args.workers, args.t_max, max(args.chunk_size, 64))
+        memory(args.memory, args.workers, args.t_max, args.chunk_size)
         print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
         return
-    results = {}
-    for workers in (1, 2):
-        seconds, runs, steps = timed(workers, args.layouts, args.t_max, args.chunk_size)
-        results[workers] = runs
-        print(f"{workers} worker{'s' if workers > 1 else ' '}: {2 * args.layouts} runs in {seconds:6.1f} s: "
-              f"{runs:7.2f} runs/s, {steps:10.0f} robot-steps/s  (load {os.getloadavg()[0]:.2f})")
-    print(f"2 workers / 1 worker: {results[2] / results[1]:.2f}x (target 1.8x on an otherwise idle 2-core machine)")
-
+    results: dict[int, list[dict]] = {1: [], 2: []}
+    for _ in range(args.rounds):  # alternated, so that a change of the machine's load hits both
+        for workers in (1, 2):
+            r = timed(workers, args.layouts, args.t_max, args.chunk_size)
+            results[workers].append(r)
+            print(f"{workers} worker{'s' if workers > 1 else ' '}: {r['runs']} runs in {r['chunks']} chunks: "
+                  f"chunks {r['chunk_seconds']:6.1f} s, {r['runs_per_s']:7.2f} runs/s, {r['steps_per_s']:9.0f} "
+                  f"robot-steps/s; whole sweep {r['seconds']:6.1f} s ({r['whole_runs_per_s']:.2f} runs/s); CPU "
+                  f"while the chunks ran: workers {r['worker_cpu']:.1f} s, this process {r['client_cpu']:.2f} s "
+                  f"(load {r['load']:.2f})", flush=True)
+    chunk_ratios = [b["runs_per_s"] / a["runs_per_s"] for a, b in zip(results[1], results[2])]
+    whole_ratios = [b["whole_runs_per_s"] / a["whole_runs_per_s"] for a, b in zip(results[1], results[2])]
+    print(f"2 workers / 1 worker, runs/s while the chunks ran: {' '.join(f'{x:.2f}' for x in chunk_ratios)} "
+          f"(median {statistics.median(chunk_ratios):.2f}x); whole sweep: {statistics.median(whole_ratios):.2f}x "
+          "(target 1.8x on an otherwise idle 2-core machine)")
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 if __name__ == "__main__":
     main()

@@ -58,7 +58,9 @@ def register(app: typer.Typer) -> None:
                                                     "[default: one per core].")] = None,
         scheduler: Annotated[str | None, typer.Option(help="A running Dask scheduler, tcp://HOST:PORT, "
                                                       "instead of a local cluster.")] = None,
-        chunk_size: Annotated[int, typer.Option(min=1, help="Runs per chunk (one lockstep batch each).")] = 32,
+        chunk_size: Annotated[int | None, typer.Option(min=1, help="Runs per chunk (one lockstep batch each) "
+                                                       "[default: the one DIR's study began with, else 128].",
+                                                       show_default=False)] = None,
         force: Annotated[bool, typer.Option("--force", help="Delete the results of another study in --out and "
                                             "start over.")] = False,
         fail_fast: Annotated[bool, typer.Option("--fail-fast", help="Stop at the first run that fails.")] = False,
@@ -75,13 +77,14 @@ def register(app: typer.Typer) -> None:
 
         from fuzzyrules.errors import FuzzyRulesError
         from fuzzyrules.study.execute import Dask, InProcess
-        from fuzzyrules.study.plan import make_plan
+        from fuzzyrules.study.plan import CHUNK_SIZE, make_plan
+        from fuzzyrules.study.store import FolderStore
         from fuzzyrules.study.spec import load_spec
 
         console = Console(highlight=False)
         try:
             spec, text = load_spec(spec_file)
-            plan = make_plan(spec, text, chunk_size)
+            plan = make_plan(spec, text, chunk_size or FolderStore(out).chunk_size() or CHUNK_SIZE)
             executor = InProcess() if in_process else Dask(workers, scheduler, connect_timeout)
             outcome = _run(console, plan, text, out, executor, force, fail_fast)
         except FuzzyRulesError as e:

@@ -21,9 +21,11 @@ from fuzzyrules.sim.loop import SHARED
 from fuzzyrules.sim.scenario import Rules, Scenario, _where, load_scenario
 from fuzzyrules.study.spec import MAX_RUNS, Spec, SpecError, Variant, rules_paths, scenario_paths
 
-CHUNK_SIZE = 32
+CHUNK_SIZE = 128
 """Runs per chunk by default: batches large enough for the lockstep simulator to pay off, small enough that
-a lost worker or a Ctrl-C costs little and that two cores share the work evenly."""
+a lost worker or a Ctrl-C costs little and that two cores share the work evenly. A lockstep tick costs
+mostly per batch, not per robot: on the 2-core machine a 4-s run took 6.3 ms of CPU in chunks of 32,
+3.7 ms in chunks of 128, 3.1 ms in chunks of 256 (30-s runs: 50, 28, 20 ms)."""
 
 
 @dataclass(frozen=True)

@@ -129,6 +129,14 @@ class FolderStore:
                                     hint="give an empty or new folder, or --force to write into it anyway")])
         write_atomic(self.plan, (json.dumps(mine, indent=1) + "\n").encode())
 
+    def chunk_size(self) -> int | None:
+        """The chunk size the study in DIR was started with (None: no study there yet)."""
+        try:
+            size = json.loads(self.plan.read_text(encoding="utf-8")).get("chunk_size")
+        except (OSError, ValueError, AttributeError):
+            return None
+        return size if isinstance(size, int) and not isinstance(size, bool) and size >= 1 else None
+
     def _path(self, key: str) -> Path:
         return self.folder / f"{key}.parquet"
 
