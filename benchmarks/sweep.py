@@ -6,8 +6,11 @@
 The study: random layouts (`[[scenarios.random]]`), T1 and IT2, one seed, each run cut to `--t-max`
 seconds (robot-steps = integration steps of 10 ms, summed over the runs). Each cluster is warmed up first
 (its workers load the numba kernels from the cache), so the timed sweep measures running chunks, not
-starting processes. The machine's load average is printed beside the figures: on a shared machine a
-ratio below 2 says as much about the other processes as about the sweep.
+starting processes. The chunks' phase (first to last chunk) is what the workers share; the whole sweep adds
+what the command does alone at the end (runs.parquet, summary, figures). The machine's load average is
+printed beside the figures, and a yardstick is run in the same rounds: two plain processes running the
+same chunks at once against one (no Dask): on a shared machine a ratio below 2 says as much about the
+other processes as about the sweep, and the yardstick says how much.
 """
 
 from __future__ import annotations
@@ -92,6 +95,40 @@ def timed(workers: int, layouts: int, t_max: float, chunk_size: int) -> dict:
             "worker_cpu": sum(used.values()), "load": os.getloadavg()[0]}
 
 
+def _copy(layouts: int, t_max: float, chunk_size: int, barrier, results) -> None:
+    """One copy of the yardstick: the first half of the study's chunks, run here one after the other."""
+    from fuzzyrules.study.runs import run_chunk
+
+    with tempfile.TemporaryDirectory() as tmp:
+        plan, _ = _plan(Path(tmp), layouts, t_max, chunk_size)
+        warm, _ = _plan(Path(tmp), 2, t_max, 2, first=10**6)
+    run_chunk(warm.chunks[0])  # the kernels loaded, as in a warm worker
+    barrier.wait()
+    start, cpu = time.perf_counter(), time.process_time()
+    for chunk in plan.chunks[: max(1, len(plan.chunks) // 2)]:
+        run_chunk(chunk)
+    results.put((start, time.perf_counter(), time.process_time() - cpu))
+
+
+def ceiling(copies: int, layouts: int, t_max: float, chunk_size: int) -> dict:
+    """The yardstick of the 2-worker ratio: `copies` plain processes (no Dask, no files) running the same
+    chunks at once. 2 x (1 copy's time) / (2 copies' time) is what this machine gives two independent
+    processes right now: 2.0 on two idle cores, less when other processes take CPU or the cores slow down
+    together."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    barrier, results = ctx.Barrier(copies), ctx.Queue()
+    procs = [ctx.Process(target=_copy, args=(layouts, t_max, chunk_size, barrier, results)) for _ in range(copies)]
+    for proc in procs:
+        proc.start()
+    got = [results.get() for _ in procs]
+    for proc in procs:
+        proc.join()
+    return {"seconds": max(g[1] for g in got) - min(g[0] for g in got), "cpu": sum(g[2] for g in got),
+            "load": os.getloadavg()[0]}
+
+
 def memory(runs: int, workers: int, t_max: float, chunk_size: int) -> None:
     """Peak RSS of this process (the client: plan, chunk files, runs.parquet, summary, figures) and of the
     largest worker process, for a sweep of `runs` runs."""
@@ -127,7 +164,13 @@ def main() -> None:
         print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
         return
     results: dict[int, list[dict]] = {1: [], 2: []}
+    machine: list[float] = []
     for _ in range(args.rounds):  # alternated, so that a change of the machine's load hits both
+        one, two = (ceiling(n, args.layouts, args.t_max, args.chunk_size) for n in (1, 2))
+        machine.append(2 * one["seconds"] / two["seconds"])
+        print(f"yardstick, plain processes on half the chunks: 1 copy {one['seconds']:.1f} s ({one['cpu']:.1f} s "
+              f"CPU), 2 copies at once {two['seconds']:.1f} s ({two['cpu']:.1f} s CPU): the machine gives two "
+              f"processes {machine[-1]:.2f}x (load {two['load']:.2f})", flush=True)
         for workers in (1, 2):
             r = timed(workers, args.layouts, args.t_max, args.chunk_size)
             results[workers].append(r)
@@ -141,6 +184,9 @@ def main() -> None:
     print(f"2 workers / 1 worker, runs/s while the chunks ran: {' '.join(f'{x:.2f}' for x in chunk_ratios)} "
           f"(median {statistics.median(chunk_ratios):.2f}x); whole sweep: {statistics.median(whole_ratios):.2f}x "
           "(target 1.8x on an otherwise idle 2-core machine)")
+    print(f"the machine's own 2-process ratio in the same rounds: {' '.join(f'{x:.2f}' for x in machine)} "
+          f"(median {statistics.median(machine):.2f}x); the sweep's share of it: "
+          f"{statistics.median(chunk_ratios) / statistics.median(machine):.0%}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 if __name__ == "__main__":
