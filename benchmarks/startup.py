@@ -8,6 +8,14 @@ the median of the pairwise ratios A/B. The targets (issue 12): `fuzzy --help` an
 `python -c "import typer, rich"`; `fuzzy check rules/attraction.rules` at most 1.5x
 `python -c "import numpy, lark, pydantic, typer"`. `fuzzy eval` and `fuzzy simulate` are shown against the
 second yardstick and against `python -c pass`, for reference.
+
+    .venv/bin/python benchmarks/startup.py --phases [--rounds N]
+
+times the phases of `fuzzy simulate` on the three paper scenarios, T1 and IT2 (issue 20's "at most 1.3x
+its start-up"): start-up is the time from the process's creation to its first control tick (interpreter,
+imports, the scenario parsed and checked, the controllers parsed, checked and compiled, the numba kernels
+loaded from the cache); the run is the loop and the metrics; the outputs are trajectory.csv, metrics.json,
+trajectory.png (matplotlib imported, drawn, saved) and the summary. Whole / start-up is the ratio.
 """
 
 from __future__ import annotations
@@ -67,17 +75,50 @@ def measure(command: list[str], yardstick: list[str], rounds: int) -> dict:
             "ratio_min": min(x / y for x, y in zip(a, b)), "ratio_max": max(x / y for x, y in zip(a, b))}
 
 
+PAPER = ("fig13", "fig14", "fig15")
+
+
+def phases(rounds: int) -> None:
+    """Medians over `rounds` runs of each paper scenario and type: start-up, run, outputs, whole / start-up."""
+    driver = [PY, str(ROOT / "benchmarks" / "simulate_phases.py")]
+    print(f"{'fuzzy simulate':22} {'start-up s':>10} {'run s':>8} {'outputs s':>9} {'whole s':>8} "
+          f"{'whole/start-up':>14}  target <= 1.3")
+    with tempfile.TemporaryDirectory() as out:
+        for name in PAPER:
+            for kind in ("t1", "it2"):
+                command = [*driver, name, "--type", kind, "--out", out]
+                subprocess.run(command, cwd=ROOT, capture_output=True)  # warm-up: caches
+                got = []
+                for _ in range(rounds):
+                    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+                    line = next((x for x in done.stderr.splitlines() if x.startswith("PHASES ")), None)
+                    if done.returncode != 0 or line is None:
+                        raise SystemExit(f"{' '.join(command)} failed: {done.stderr[-500:]}")
+                    got.append(json.loads(line.removeprefix("PHASES ")))
+                start = statistics.median(g["first tick"] for g in got)
+                run = statistics.median(g["simulated"] - g["first tick"] for g in got)
+                rest = statistics.median(g["exit"] - g["simulated"] for g in got)
+                whole = statistics.median(g["exit"] for g in got)
+                ratio = statistics.median(g["exit"] / g["first tick"] for g in got)
+                print(f"{name + ' ' + kind:22} {start:10.2f} {run:8.2f} {rest:9.2f} {whole:8.2f} {ratio:14.2f}",
+                      flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--rounds", type=int, default=15, help="paired runs per row (default 15)")
+    p.add_argument("--rounds", type=int, default=None, help="paired runs per row (default 15; --phases: 3)")
     p.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write the figures here")
+    p.add_argument("--phases", action="store_true", help="the phases of fuzzy simulate on the paper scenarios")
     args = p.parse_args(argv)
     print(machine_info())
+    if args.phases:
+        phases(args.rounds or 3)
+        return 0
     print(f"{'command':48} {'yardstick':36} {'A med s':>8} {'B med s':>8} {'A/B med':>8} {'[min, max]':>14} target")
     figures = []
     with tempfile.TemporaryDirectory() as out:
         for label, command, yardstick, target in rows(out):
-            f = measure(command, yardstick, args.rounds)
+            f = measure(command, yardstick, args.rounds or 15)
             figures.append({"row": label, "yardstick": " ".join(yardstick[1:]), "target": target, **f})
             verdict = "" if target is None else (f"<= {target}: " + ("met" if f["ratio"] <= target else "MISSED"))
             print(f"{label:48} {' '.join(yardstick[1:]):36} {f['command_s']:8.3f} {f['yardstick_s']:8.3f} "
