@@ -11,13 +11,16 @@ import hashlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 from fuzzyrules.errors import error
 from fuzzyrules.study import manifest as manifests
 from fuzzyrules.study.plan import Plan, make_plan
+from fuzzyrules.study.runs import run_chunk
 from fuzzyrules.study.spec import Spec
 from fuzzyrules.study.store import FolderStore, MemoryStore, StudyError, write_atomic
+from fuzzyrules.study.task import run_into
 
 
 @dataclass
@@ -54,6 +57,14 @@ def _failures(rows) -> list[Failure]:
             for r in rows if r["error"] is not None]
 
 
+def _task(store, digest: str):
+    """What runs a chunk: into a folder, the worker writes the chunk's file itself (`task.run_into`); into
+    memory, its rows come back."""
+    if isinstance(store, FolderStore):
+        return partial(run_into, folder=str(store.folder.resolve()), digest=digest)
+    return run_chunk
+
+
 def execute(plan: Plan, store, executor, *, force: bool = False, fail_fast: bool = False,
             progress: Callable[[int, int], None] | None = None, digest: str | None = None) -> Outcome:
     """Run the plan's missing chunks on `executor`, each stored as it finishes; returns the outcome so far.
@@ -69,7 +80,7 @@ def execute(plan: Plan, store, executor, *, force: bool = False, fail_fast: bool
     finished = plan.runs - sum(len(c.runs) for c in todo)
     if progress is not None:
         progress(finished, plan.runs)
-    for chunk, result in executor.map(store.task(digest), todo, [f"chunk-{digest[:10]}-{c.key}" for c in todo]):
+    for chunk, result in executor.map(_task(store, digest), todo, [f"chunk-{digest[:10]}-{c.key}" for c in todo]):
         failed = store.receive(chunk, result)
         outcome.ran += 1
         finished += len(chunk.runs)

@@ -76,12 +76,6 @@ class MemoryStore:
     def done(self) -> set[str]:
         return set(self.chunks)
 
-    def task(self, digest: str):
-        """What runs a chunk: its rows come back here."""
-        from fuzzyrules.study.runs import run_chunk
-
-        return run_chunk
-
     def receive(self, chunk, rows: list[dict]) -> list[dict]:
         """Keep a finished chunk; returns its failed rows."""
         self.chunks[chunk.key] = table(rows)
@@ -142,14 +136,6 @@ class FolderStore:
 
     def done(self) -> set[str]:
         return {p.stem for p in self.folder.glob("*.parquet")}
-
-    def task(self, digest: str):
-        """What runs a chunk: the worker writes its file itself (`fuzzyrules.study.task`)."""
-        from functools import partial
-
-        from fuzzyrules.study.task import run_into
-
-        return partial(run_into, folder=str(self.folder.resolve()), digest=digest)
 
     def receive(self, chunk, ack) -> list[dict]:
         """A chunk's acknowledgement: write its bytes if the worker could not; returns its failed rows."""
