@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import itertools
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from pydantic import ValidationError
 
@@ -215,6 +215,9 @@ def make_plan(spec: Spec, text: str = "", chunk_size: int = CHUNK_SIZE) -> Plan:
     if total > MAX_RUNS:
         raise SpecError([error(f"the study has {total:,} runs: at most {MAX_RUNS:,}",
                                _where(text, spec.source, ("seeds",)), code="spec")], {spec.source: text})
+    # what a chunk carries to its worker: a source without its list of layout seeds (the chunk's runs name
+    # their own), else every chunk of a 100k-run study would carry all 50k seeds (150 kB, 780 times)
+    carried = [replace(source, seeds=()) for source in sources]
     for c, condition in enumerate(plan.conditions):
         for v in variants:
             runs = [(k, lay, s) for members in groups[v.index].values() for k in members
@@ -226,7 +229,7 @@ def make_plan(spec: Spec, text: str = "", chunk_size: int = CHUNK_SIZE) -> Plan:
             for lo, hi in itertools.pairwise(starts):
                 for start in range(lo, hi, chunk_size):
                     part = tuple(runs[start:min(start + chunk_size, hi)])
-                    needed = {k: sources[k] for k in {r[0] for r in part}}
+                    needed = {k: carried[k] for k in {r[0] for r in part}}
                     plan.chunks.append(Chunk(f"{c:04d}-{v.index:03d}-{n:06d}", c, condition, v, spec.preset,
                                              needed, part))
                     n += 1

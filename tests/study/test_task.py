@@ -88,3 +88,18 @@ def test_a_resumed_sweep_keeps_the_chunk_size_it_began_with(tmp_path):
                           env={"NO_COLOR": "1", "COLUMNS": "80"})
     assert fresh.exit_code == 0, fresh.output
     assert json.loads((tmp_path / "fresh" / "chunks" / "plan.json").read_text())["chunk_size"] == 128
+
+
+def test_what_a_chunk_carries_does_not_grow_with_the_study(tmp_path):
+    import pickle
+
+    def first_chunk(layouts: int):
+        spec = tmp_path / f"random-{layouts}.toml"
+        spec.write_text(f'name = "r"\n[[scenarios.random]]\ncount = {layouts}\n[seeds]\ncount = 1\n'
+                        '[variants.t1]\ncontrol = { t_max = 2.0 }\n')
+        loaded, text = load_spec(spec)
+        return make_plan(loaded, text, 8).chunks[0]
+
+    small, large = first_chunk(16), first_chunk(20_000)
+    assert small.runs == large.runs  # the same first 8 runs
+    assert len(pickle.dumps(large)) == len(pickle.dumps(small))  # not the 20k layout seeds with every chunk
