@@ -60,6 +60,16 @@ def _cpu(executor) -> dict:
     return {"client": time.process_time(), **executor.client.run(time.process_time)}
 
 
+def _warm(t_max: float) -> None:
+    """Run one small chunk of each variant here (a worker: its kernels loaded before the clock starts)."""
+    from fuzzyrules.study.runs import run_chunk
+
+    with tempfile.TemporaryDirectory() as tmp:
+        warm, _ = _plan(Path(tmp), 2, t_max, 2, first=10**6)
+    for chunk in warm.chunks:
+        run_chunk(chunk)
+
+
 def timed(workers: int, layouts: int, t_max: float, chunk_size: int) -> dict:
     """One sweep on a warm local cluster of `workers` processes, the one `fuzzy sweep` starts (`execute.Dask`).
 
@@ -72,8 +82,7 @@ def timed(workers: int, layouts: int, t_max: float, chunk_size: int) -> dict:
 
     with tempfile.TemporaryDirectory() as tmp, Dask(workers=workers, dashboard=False) as executor:
         folder = Path(tmp)
-        warm, text = _plan(folder, 2 * workers, t_max, 2, first=10**6)  # every worker loads the kernels
-        sweep(warm, text, folder / "warm", executor)
+        executor.client.run(_warm, t_max)  # on every worker: each loads the T1 and the IT2 kernels
         plan, text = _plan(folder, layouts, t_max, chunk_size)
         marks: list[float] = []
         cpu: list[dict] = []
@@ -96,16 +105,15 @@ def timed(workers: int, layouts: int, t_max: float, chunk_size: int) -> dict:
 
 
 def _copy(layouts: int, t_max: float, chunk_size: int, barrier, results) -> None:
-    """One copy of the yardstick: the first half of the study's chunks, run here one after the other."""
+    """One copy of the yardstick: every other chunk of the study (T1 and IT2 alike), run here in order."""
     from fuzzyrules.study.runs import run_chunk
 
     with tempfile.TemporaryDirectory() as tmp:
         plan, _ = _plan(Path(tmp), layouts, t_max, chunk_size)
-        warm, _ = _plan(Path(tmp), 2, t_max, 2, first=10**6)
-    run_chunk(warm.chunks[0])  # the kernels loaded, as in a warm worker
+    _warm(t_max)  # the kernels loaded, as in a warm worker
     barrier.wait()
     start, cpu = time.perf_counter(), time.process_time()
-    for chunk in plan.chunks[: max(1, len(plan.chunks) // 2)]:
+    for chunk in plan.chunks[::2]:
         run_chunk(chunk)
     results.put((start, time.perf_counter(), time.process_time() - cpu))
 
@@ -168,7 +176,7 @@ def main() -> None:
     for _ in range(args.rounds):  # alternated, so that a change of the machine's load hits both
         one, two = (ceiling(n, args.layouts, args.t_max, args.chunk_size) for n in (1, 2))
         machine.append(2 * one["seconds"] / two["seconds"])
-        print(f"yardstick, plain processes on half the chunks: 1 copy {one['seconds']:.1f} s ({one['cpu']:.1f} s "
+        print(f"yardstick, plain processes on every other chunk: 1 copy {one['seconds']:.1f} s ({one['cpu']:.1f} s "
               f"CPU), 2 copies at once {two['seconds']:.1f} s ({two['cpu']:.1f} s CPU): the machine gives two "
               f"processes {machine[-1]:.2f}x (load {two['load']:.2f})", flush=True)
         for workers in (1, 2):
