@@ -159,7 +159,8 @@ def memory(runs: int, workers: int, t_max: float, chunk_size: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--layouts", type=int, default=256, help="random layouts (x2 variants = runs)")
+    parser.add_argument("--layouts", type=int, default=2048, help="random layouts (x2 variants = runs; in chunks "
+                        "of 128: 32 chunks, enough that the last ones barely unbalance 2 workers)")
     parser.add_argument("--t-max", type=float, default=4.0, help="seconds simulated per run")
     parser.add_argument("--chunk-size", type=int, default=CHUNK_SIZE)
     parser.add_argument("--rounds", type=int, default=2, help="alternated 1-worker and 2-worker sweeps")
