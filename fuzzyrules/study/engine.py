@@ -81,12 +81,12 @@ def execute(plan: Plan, store, executor, *, force: bool = False, fail_fast: bool
     if progress is not None:
         progress(finished, plan.runs)
     for chunk, result in executor.map(_task(store, digest), todo, [f"chunk-{digest[:10]}-{c.key}" for c in todo]):
-        failed = store.receive(chunk, result)
+        failed_rows = store.receive(chunk, result)
         outcome.ran += 1
         finished += len(chunk.runs)
         if progress is not None:
             progress(finished, plan.runs)
-        if fail_fast and (failed := _failures(failed)):
+        if fail_fast and (failed := _failures(failed_rows)):
             executor.cancel()
             f = failed[0]
             raise FailFast([error(f"run failed: scenario {f.scenario}, variant {f.variant}, seed {f.seed} "

@@ -1,5 +1,5 @@
-"""Executors: where the chunks run. The same task (the store's: `fuzzyrules.study.task.run_into` for a
-folder) either way.
+"""Executors: where the chunks run. The same task either way (the engine's: `fuzzyrules.study.task.run_into`
+for a study folder, `runs.run_chunk` for one held in memory).
 
 * `InProcess`: one after the other in this process (`fuzzy compare`: no cluster to start, nothing to wait for).
 * `Dask`: a `dask.distributed` cluster, a local one of worker processes (one per core by default) or a

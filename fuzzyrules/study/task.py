@@ -31,7 +31,7 @@ class Ack:
 def _sees(folder: Path, digest: str) -> bool:
     try:
         return json.loads((folder / "plan.json").read_text(encoding="utf-8")).get("digest") == digest
-    except (OSError, ValueError):
+    except (OSError, ValueError, AttributeError):  # unreadable, not JSON, not an object: not this study's
         return False
 
 
