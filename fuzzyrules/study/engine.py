@@ -11,6 +11,7 @@ import hashlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 from fuzzyrules.errors import error
@@ -19,6 +20,7 @@ from fuzzyrules.study.plan import Plan, make_plan
 from fuzzyrules.study.runs import run_chunk
 from fuzzyrules.study.spec import Spec
 from fuzzyrules.study.store import FolderStore, MemoryStore, StudyError, write_atomic
+from fuzzyrules.study.task import run_into
 
 
 @dataclass
@@ -50,9 +52,17 @@ class FailFast(StudyError):
     """--fail-fast: a run failed, and the study stopped."""
 
 
-def _failures(rows: list[dict]) -> list[Failure]:
+def _failures(rows) -> list[Failure]:
     return [Failure(r["condition"], r["group"], r["scenario"], r["variant"], r["seed"], r["error"])
             for r in rows if r["error"] is not None]
+
+
+def _task(store, digest: str):
+    """What runs a chunk: into a folder, the worker writes the chunk's file itself (`task.run_into`); into
+    memory, its rows come back."""
+    if isinstance(store, FolderStore):
+        return partial(run_into, folder=str(store.folder.resolve()), digest=digest)
+    return run_chunk
 
 
 def execute(plan: Plan, store, executor, *, force: bool = False, fail_fast: bool = False,
@@ -70,13 +80,13 @@ def execute(plan: Plan, store, executor, *, force: bool = False, fail_fast: bool
     finished = plan.runs - sum(len(c.runs) for c in todo)
     if progress is not None:
         progress(finished, plan.runs)
-    for chunk, rows in executor.map(run_chunk, todo, [f"chunk-{digest[:10]}-{c.key}" for c in todo]):
-        store.write_chunk(chunk.key, rows)
+    for chunk, result in executor.map(_task(store, digest), todo, [f"chunk-{digest[:10]}-{c.key}" for c in todo]):
+        failed_rows = store.receive(chunk, result)
         outcome.ran += 1
         finished += len(chunk.runs)
         if progress is not None:
             progress(finished, plan.runs)
-        if fail_fast and (failed := _failures(rows)):
+        if fail_fast and (failed := _failures(failed_rows)):
             executor.cancel()
             f = failed[0]
             raise FailFast([error(f"run failed: scenario {f.scenario}, variant {f.variant}, seed {f.seed} "

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import itertools
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from pydantic import ValidationError
 
@@ -21,9 +21,11 @@ from fuzzyrules.sim.loop import SHARED
 from fuzzyrules.sim.scenario import Rules, Scenario, _where, load_scenario
 from fuzzyrules.study.spec import MAX_RUNS, Spec, SpecError, Variant, rules_paths, scenario_paths
 
-CHUNK_SIZE = 32
+CHUNK_SIZE = 128
 """Runs per chunk by default: batches large enough for the lockstep simulator to pay off, small enough that
-a lost worker or a Ctrl-C costs little and that two cores share the work evenly."""
+a lost worker or a Ctrl-C costs little and that two cores share the work evenly. A lockstep tick costs
+mostly per batch, not per robot: on the 2-core machine a 4-s run took 6.3 ms of CPU in chunks of 32,
+3.7 ms in chunks of 128, 3.1 ms in chunks of 256 (30-s runs: 50, 28, 20 ms)."""
 
 
 @dataclass(frozen=True)
@@ -214,6 +216,9 @@ def make_plan(spec: Spec, text: str = "", chunk_size: int = CHUNK_SIZE) -> Plan:
     if total > MAX_RUNS:
         raise SpecError([error(f"the study has {total:,} runs: at most {MAX_RUNS:,}",
                                _where(text, spec.source, ("seeds",)), code="spec")], {spec.source: text})
+    # what a chunk carries to its worker: a source without its list of layout seeds (the chunk's runs name
+    # their own), else every chunk of a 100k-run study would carry all 50k seeds (150 kB, 780 times)
+    carried = [replace(source, seeds=()) for source in sources]
     for c, condition in enumerate(plan.conditions):
         for v in variants:
             runs = [(k, lay, s) for members in groups[v.index].values() for k in members
@@ -225,7 +230,7 @@ def make_plan(spec: Spec, text: str = "", chunk_size: int = CHUNK_SIZE) -> Plan:
             for lo, hi in itertools.pairwise(starts):
                 for start in range(lo, hi, chunk_size):
                     part = tuple(runs[start:min(start + chunk_size, hi)])
-                    needed = {k: sources[k] for k in {r[0] for r in part}}
+                    needed = {k: carried[k] for k in {r[0] for r in part}}
                     plan.chunks.append(Chunk(f"{c:04d}-{v.index:03d}-{n:06d}", c, condition, v, spec.preset,
                                              needed, part))
                     n += 1

@@ -59,6 +59,11 @@ def _parquet(t: pa.Table) -> bytes:
     return sink.getvalue().to_pybytes()
 
 
+def chunk_bytes(rows: list[dict]) -> bytes:
+    """A chunk file's bytes: the same wherever they are made (a worker or the command)."""
+    return _parquet(table(rows))
+
+
 class MemoryStore:
     """Chunks held in memory (`fuzzy compare`: nothing on disk until its own files, all at once)."""
 
@@ -71,8 +76,10 @@ class MemoryStore:
     def done(self) -> set[str]:
         return set(self.chunks)
 
-    def write_chunk(self, key: str, rows: list[dict]) -> None:
-        self.chunks[key] = table(rows)
+    def receive(self, chunk, rows: list[dict]) -> list[dict]:
+        """Keep a finished chunk; returns its failed rows."""
+        self.chunks[chunk.key] = table(rows)
+        return [r for r in rows if r["error"] is not None]
 
     def runs(self, keys: list[str]) -> pa.Table:
         return pa.concat_tables([self.chunks[k] for k in keys]) if keys else table([])
@@ -94,6 +101,8 @@ class FolderStore:
             shutil.rmtree(self.folder, ignore_errors=True)
             for name in OUTPUTS:
                 (self.out / name).unlink(missing_ok=True)
+        for stale in self.folder.glob(".*.tmp"):  # a worker killed while writing a chunk file
+            stale.unlink(missing_ok=True)
         mine = {"digest": digest, "chunk_size": chunk_size}
         if self.plan.exists():
             try:
@@ -114,14 +123,25 @@ class FolderStore:
                                     hint="give an empty or new folder, or --force to write into it anyway")])
         write_atomic(self.plan, (json.dumps(mine, indent=1) + "\n").encode())
 
+    def chunk_size(self) -> int | None:
+        """The chunk size the study in DIR was started with (None: no study there yet)."""
+        try:
+            size = json.loads(self.plan.read_text(encoding="utf-8")).get("chunk_size")
+        except (OSError, ValueError, AttributeError):
+            return None
+        return size if isinstance(size, int) and not isinstance(size, bool) and size >= 1 else None
+
     def _path(self, key: str) -> Path:
         return self.folder / f"{key}.parquet"
 
     def done(self) -> set[str]:
         return {p.stem for p in self.folder.glob("*.parquet")}
 
-    def write_chunk(self, key: str, rows: list[dict]) -> None:
-        write_atomic(self._path(key), _parquet(table(rows)))
+    def receive(self, chunk, ack) -> list[dict]:
+        """A chunk's acknowledgement: write its bytes if the worker could not; returns its failed rows."""
+        if ack.data is not None:
+            write_atomic(self._path(chunk.key), ack.data)
+        return list(ack.failed)
 
     def assemble(self, keys: list[str]) -> Path:
         """runs.parquet from the chunk files in key order, in row groups of `ROW_GROUP` (atomic)."""
