@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -104,6 +105,15 @@ def phases(rounds: int) -> None:
                       flush=True)
 
 
+def byte_compile() -> None:
+    """Write the package's bytecode, as installing a wheel does: a checkout run under
+    PYTHONDONTWRITEBYTECODE=1 (set on some machines) would otherwise compile ~60 modules at every start,
+    while the yardsticks' installed packages have theirs."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run([PY, "-m", "compileall", "-q", str(ROOT / "fuzzyrules"), str(ROOT / "cli")], env=env,
+                   stdout=subprocess.DEVNULL, check=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--rounds", type=int, default=None, help="paired runs per row (default 15; --phases: 3)")
@@ -111,6 +121,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--phases", action="store_true", help="the phases of fuzzy simulate on the paper scenarios")
     args = p.parse_args(argv)
     print(machine_info())
+    byte_compile()
     if args.phases:
         phases(args.rounds or 3)
         return 0
