@@ -28,11 +28,26 @@ def _spec_json(plan: Plan) -> str:
     return json.dumps(plan.spec.model_dump(mode="json"), sort_keys=True)
 
 
+def shown(plan: Plan, path: str) -> str:
+    """`path` relative to the spec's folder when it lies under it, `shipped/KIND/NAME` for a file that ships
+    with fuzzyrules, else as it is: so that neither the manifest nor the digest changes when the project's
+    folder moves or is cloned elsewhere (a study's folder then still resumes)."""
+    from fuzzyrules import shipped
+
+    resolved = Path(path).resolve()
+    places = [(Path(plan.spec.source).resolve().parent, "")]
+    places += [(shipped.folder(kind).resolve(), f"shipped/{kind}/") for kind in ("rules", "scenarios")]
+    for folder, prefix in places:
+        if resolved.is_relative_to(folder):
+            return prefix + resolved.relative_to(folder).as_posix()
+    return path
+
+
 def digest(plan: Plan) -> str:
-    """SHA-256 over the validated spec and the digests of the files it reads."""
+    """SHA-256 over the validated spec and, for every file it reads, its place (`shown`) and bytes."""
     h = hashlib.sha256(_spec_json(plan).encode())
-    for path in plan.files:
-        h.update(f"\n{path}\n{file_digest(path)}".encode())
+    for path in sorted(plan.files, key=lambda p: shown(plan, p)):
+        h.update(f"\n{shown(plan, path)}\n{file_digest(path)}".encode())
     return h.hexdigest()
 
 
@@ -50,8 +65,8 @@ def manifest(plan: Plan, text: str, outputs: dict[str, str], failed: int) -> dic
                  "validated": json.loads(_spec_json(plan))},
         "versions": {"fuzzyrules": fuzzyrules.__version__, "numpy": numpy.__version__,
                      "python": platform.python_version()},
-        "rules_files": {p: file_digest(p) for p in rules},
-        "scenario_files": {p: file_digest(p) for p in plan.files if p not in rules},
+        "rules_files": {shown(plan, p): file_digest(p) for p in rules},
+        "scenario_files": {shown(plan, p): file_digest(p) for p in plan.files if p not in rules},
         "counts": {"runs": plan.runs, "failed_runs": failed, "conditions": len(plan.conditions),
                    "variants": len(plan.variants), "scenario_sources": len(plan.sources), "seeds": len(plan.seeds)},
         "conditions": [{"index": k, "label": c.label(), "sensor_noise_raw_counts": c.sensor_noise,

@@ -151,3 +151,30 @@ def test_a_run_that_raises_is_a_row_with_its_error_and_the_rest_go_on(reference,
     monkeypatch.setattr(runs, "_batch", flaky)
     with pytest.raises(engine.FailFast, match="scenario short, variant it2, seed 4"):
         sweep(spec, tmp_path / "fast", fail_fast=True)
+
+
+def test_the_digest_and_the_manifest_do_not_depend_on_where_the_project_lies(tmp_path):
+    """A study folder still resumes after the project is moved or cloned elsewhere: the files it reads are
+    named relative to the spec (or as shipped files), so the digest of the same study is the same."""
+    from fuzzyrules.study.manifest import digest, manifest
+
+    plans = []
+    for where in ("one", "two/deeper"):
+        spec, text = load_spec(write_study(tmp_path / where))
+        plans.append(make_plan(spec, text, 3))
+    assert plans[0].files != plans[1].files  # the absolute paths differ ...
+    assert digest(plans[0]) == digest(plans[1])  # ... the study does not
+    written = manifest(plans[1], "", {}, 0)
+    assert set(written["scenario_files"]) == {"short.toml", "shipped/scenarios/fig14_circle_obstacles.toml"}
+    assert set(written["rules_files"]) == {"shipped/rules/attraction.rules",
+                                         "shipped/rules/avoidance_robust.rules"}  # the robust default
+
+
+def test_an_edited_file_is_another_study(tmp_path):
+    from fuzzyrules.study.manifest import digest
+
+    spec, text = load_spec(write_study(tmp_path))
+    before = digest(make_plan(spec, text, 3))
+    (tmp_path / "short.toml").write_text((tmp_path / "short.toml").read_text().replace("speed = 20", "speed = 21"))
+    spec, text = load_spec(tmp_path / "study.toml")
+    assert digest(make_plan(spec, text, 3)) != before
