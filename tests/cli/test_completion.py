@@ -15,7 +15,9 @@ def _fuzzy(*args: str, **env: str) -> subprocess.CompletedProcess:
 
 
 def test_show_completion_prints_the_bash_script():
-    done = _fuzzy("--show-completion", "bash")
+    # The shell is named, not detected: typer otherwise guesses it from the parent processes (shellingham),
+    # which fails under nohup or a service manager ("Shell  not supported") whatever the argument says.
+    done = _fuzzy("--show-completion", "bash", _TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION="1")
     assert done.returncode == 0, done.stderr
     assert "_fuzzy_completion()" in done.stdout and "_FUZZY_COMPLETE=complete_bash" in done.stdout
 
