@@ -95,8 +95,11 @@ class Dask:
 
         self._quiet = dask.config.set(QUIET)  # read by the scheduler, the nannies and the workers they start
         try:  # one single-threaded process per core: the simulator is numpy-bound, holding the GIL in between
+            # Without a dashboard the scheduler still serves HTTP (health, metrics) on 8787 by default, and
+            # warns when another cluster holds that port: a free local port instead.
             self.cluster = LocalCluster(n_workers=self.wanted, threads_per_worker=1, processes=True,
-                                        dashboard_address=address, silence_logs=logging.CRITICAL)
+                                        dashboard_address=address, silence_logs=logging.CRITICAL,
+                                        scheduler_kwargs=None if address else {"dashboard_address": "127.0.0.1:0"})
             self.client = Client(self.cluster)
         except BaseException:
             self.__exit__()

@@ -87,3 +87,18 @@ def test_an_unreachable_scheduler_is_one_line_and_exit_1(tmp_path):
     lines = [line for line in done.stdout.splitlines() + done.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith(f"error: cannot reach the Dask scheduler at tcp://127.0.0.1:{port}")
     assert not (tmp_path / "out").exists()
+
+
+def test_a_cluster_without_dashboard_leaves_port_8787_alone(recwarn):
+    """Another cluster (or anything) may hold Dask's default port: ours then neither takes it nor warns."""
+    with socket.socket() as held:
+        try:
+            held.bind(("127.0.0.1", 8787))
+            held.listen()
+        except OSError:
+            pass  # already held by something else: the same situation
+        with Dask(workers=1, dashboard=False) as executor:
+            port = executor.cluster.scheduler.http_server.port
+            assert executor.workers == 1
+    assert port != 8787
+    assert not [w for w in recwarn if "8787" in str(w.message)]
