@@ -132,12 +132,13 @@ def build(spec: TuneSpec, spec_text: str) -> Problem:
     file's own errors (`ModelError`)."""
     import fuzzyrules
 
-    path = spec.resolve(spec.rules)
+    path = spec.rules_path()
     loaded = fuzzyrules.read(path)
     if not loaded.ok:
         if loaded.document is None and not loaded.sources:
-            raise TuneSpecError([located(spec_text, spec.source, ("rules",), d.message) for d in loaded.diagnostics],
-                                {spec.source: spec_text})
+            hint = "relative to the spec's folder, or the name of a shipped controller (fuzzy scenario --list)"
+            raise TuneSpecError([located(spec_text, spec.source, ("rules",), d.message, hint)
+                                 for d in loaded.diagnostics], {spec.source: spec_text})
         raise ModelError(loaded.diagnostics, loaded.sources)
     text, document = loaded.sources[str(path)], loaded.document
     sites = find_sites(text, document)

@@ -164,6 +164,14 @@ class TuneSpec(_Section):
         """A path relative to the spec file."""
         return (Path(self.source).parent / given).resolve()
 
+    def rules_path(self) -> Path:
+        """The `.rules` file to tune: relative to the spec, else the shipped one of that name (`attraction`,
+        `attraction.rules`), as a scenario's `[rules]` are found; the spec-relative path if neither exists."""
+        from fuzzyrules import shipped
+
+        here = self.resolve(self.rules)
+        return here if here.is_file() else (shipped.rules_file(self.rules) or here)
+
     def digest(self, rules_text: str) -> str:
         """What a checkpoint must match to be resumed: the spec but its budget, and the rules file's text."""
         data = self.model_dump(mode="json")

@@ -176,3 +176,19 @@ def test_one_noise_level_or_a_grid_and_something_to_drive(tmp_path):
     assert got == [(5, "closed_loop: give sensor_noise (one level) or noise.sensor (a grid), not both")]
     got = _errors(head + "[closed_loop]\nt_max = 5\n", str(tmp_path / "b.toml"))
     assert got == [(5, "closed_loop: no training scenario: give scenarios or [[closed_loop.random]] tables")]
+
+
+def test_the_rules_file_is_beside_the_spec_or_shipped(tmp_path):
+    """`rules` is found as a scenario's [rules] are: beside the spec first, then among the shipped files;
+    a name that is neither is located at `rules`, with a hint naming both places."""
+    spec = loads_spec('rules = "attraction"\ncontroller = "attraction"\n[[centres]]\nvariables = ["d"]\n'
+                      '[closed_loop]\nscenarios = ["fig14"]\n', str(tmp_path / "spec.toml"))
+    assert spec.rules_path() == RULES_DIR / "attraction.rules"
+    (tmp_path / "attraction").write_text((RULES_DIR / "attraction.rules").read_text())
+    assert spec.rules_path() == tmp_path / "attraction"  # a file beside the spec wins
+    text = 'rules = "attractoin"\ncontroller = "attraction"\n[[centres]]\nvariables = ["d"]\n'
+    with pytest.raises(TuneSpecError) as e:
+        build(loads_spec(text, str(tmp_path / "spec.toml")), text)
+    (problem,) = [d for d in e.value.diagnostics if d.message.startswith("rules:")]
+    assert problem.span.line == 1 and problem.message.startswith("rules: no such file")
+    assert "shipped" in problem.hint
