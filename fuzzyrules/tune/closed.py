@@ -52,16 +52,12 @@ def _shorten(s, t_max: float | None):
 
 def scenarios_of(spec: TuneSpec, spec_text: str, names: list[str], key: str) -> list:
     """The scenarios a closed-loop spec names (files beside the spec, or shipped names), shortened to t_max."""
-    from fuzzyrules import shipped
     from fuzzyrules.sim.scenario import ScenarioError, load_scenario
 
     out, problems, sources = [], [], {spec.source: spec_text}
     for j, name in enumerate(names):
-        path = spec.resolve(name)
-        if not path.is_file():
-            path = shipped.find("scenarios", name) or path
         try:
-            s = load_scenario(path)
+            s = load_scenario(spec.locate(name, "scenarios"))
         except ScenarioError as e:
             if not e.sources:
                 problems.append(located(spec_text, spec.source, ("closed_loop", key, j), e.diagnostics[0].message,

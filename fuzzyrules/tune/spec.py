@@ -164,13 +164,17 @@ class TuneSpec(_Section):
         """A path relative to the spec file."""
         return (Path(self.source).parent / given).resolve()
 
-    def rules_path(self) -> Path:
-        """The `.rules` file to tune: relative to the spec, else the shipped one of that name (`attraction`,
-        `attraction.rules`), as a scenario's `[rules]` are found; the spec-relative path if neither exists."""
+    def locate(self, given: str, kind: Literal["rules", "scenarios"]) -> Path:
+        """A file relative to the spec, else the shipped one of that name (`attraction`, `fig14`), as a
+        scenario's `[rules]` are found; the spec-relative path if neither exists."""
         from fuzzyrules import shipped
 
-        here = self.resolve(self.rules)
-        return here if here.is_file() else (shipped.rules_file(self.rules) or here)
+        here = self.resolve(given)
+        return here if here.is_file() else (shipped.find(kind, given) or here)
+
+    def rules_path(self) -> Path:
+        """The `.rules` file to tune (`locate`)."""
+        return self.locate(self.rules, "rules")
 
     def digest(self, rules_text: str) -> str:
         """What a checkpoint must match to be resumed: the spec but its budget, and the rules file's text."""
