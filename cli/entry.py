@@ -1,8 +1,12 @@
 """The entry point of the `fuzzy` command: a Ctrl-C handler first, then the command (`fuzzyrules_cli.main`)."""
 
+import gc
 import os
 import signal
 import sys
+
+GC_THRESHOLD = (50_000, 20, 20)
+"""The cyclic collector's thresholds for a `fuzzy` process (Python's default: 700, 10, 10); see `main`."""
 
 
 def main() -> None:
@@ -16,6 +20,16 @@ def main() -> None:
     # Nothing here multiplies large matrices: the engine runs its own threads (FUZZYRULES_THREADS), so BLAS
     # threads could only oversubscribe the cores. A value the user set is kept.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    # Start-up allocates some 10^5 objects that live as long as the process (modules, pydantic's classes and
+    # validators, the parser's tables) and creates almost no garbage cycles. At Python's default threshold
+    # the collector runs hundreds of times meanwhile, each pass walking the survivors again: about 35 ms
+    # of `fuzzy check`'s start-up (10-15 %). A young generation of 50,000 objects (mypy does the same) keeps
+    # collecting cycles in long runs at a few MB of memory at most.
+    gc.set_threshold(*GC_THRESHOLD)
+    # pydantic looks for plugins in every installed distribution's entry points when it builds its first
+    # validator (some ms). Plugins observe an application's own models; the CLI's models are internal.
+    # A value the user set is kept (an empty one re-enables them).
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     if os.environ.get("FUZZYRULES_TEST_READY"):  # see files.ready: tests interrupt start-up at this point
         sys.stderr.write("fuzzy: ready: starting\n")
         sys.stderr.flush()

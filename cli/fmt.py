@@ -56,12 +56,11 @@ def fmt(
         raise typer.BadParameter("give --write or --check, not both")
     if len(files) > 1 and not (write or check):
         raise typer.BadParameter("several files need --write or --check", param_hint="FILES")
-    from fuzzyrules_cli import render
-    from rich.console import Console
+    from fuzzyrules_cli.text import Out, diagnostic
 
     from fuzzyrules.dsl.format import format_text
 
-    stderr = Console(stderr=True, highlight=False, soft_wrap=False)
+    stderr = Out(stderr=True)
     failed = False
     for path in files:
         try:
@@ -69,7 +68,7 @@ def fmt(
             formatted = format_text(text, str(path))
         except FuzzyRulesError as e:
             for d in e.diagnostics:
-                render.diagnostic(stderr, d, e.sources)
+                diagnostic(stderr, d, e.sources)
             failed = True
             continue
         if check:

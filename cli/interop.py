@@ -42,11 +42,11 @@ def _stderr() -> Console:
 
 
 def _show(diagnostics, sources) -> None:
-    from fuzzyrules_cli import render
+    from fuzzyrules_cli.text import Out, diagnostic
 
-    console = _stderr()
+    out = Out(stderr=True)
     for d in diagnostics:
-        render.diagnostic(console, d, sources)
+        diagnostic(out, d, sources)
 
 
 def import_(

@@ -81,13 +81,13 @@ def _console() -> Console:
 def _fail(console: Console, e: FuzzyRulesError, fmt: Format = Format.text) -> None:
     import json
 
-    from fuzzyrules_cli import render
+    from fuzzyrules_cli.text import Out, diagnostic
 
     if fmt is Format.json:
         console.print_json(json.dumps({"ok": False, "diagnostics": [d.to_dict() for d in e.diagnostics]}))
     else:
         for d in e.diagnostics:
-            render.diagnostic(console, d, e.sources)
+            diagnostic(Out.like(console), d, e.sources)
     raise typer.Exit(EXIT_INVALID_INPUT)
 
 
@@ -105,12 +105,11 @@ def check(
     """
     import json
 
-    from fuzzyrules_cli import render
-    from rich.markup import escape
+    from fuzzyrules_cli.text import Out, diagnostic, summary
 
     import fuzzyrules
 
-    console = _console()
+    out = Out()
     failed = False
     report = []
     for given in files:
@@ -124,14 +123,14 @@ def check(
                            "diagnostics": [d.to_dict() for d in loaded.diagnostics]})
             continue
         for d in loaded.diagnostics[:MAX_SHOWN]:
-            render.diagnostic(console, d, loaded.sources)
+            diagnostic(out, d, loaded.sources)
         if len(loaded.diagnostics) > MAX_SHOWN:
-            console.print(f"{escape(str(path))}: {len(loaded.diagnostics) - MAX_SHOWN} more diagnostic(s) not shown "
-                          "(--format json lists them all)", highlight=False)
+            out.line(f"{path}: {len(loaded.diagnostics) - MAX_SHOWN} more diagnostic(s) not shown "
+                     "(--format json lists them all)")
         if loaded.ok and not quiet:
-            render.summary(console, loaded.document)
+            summary(out, loaded.document)
         if loaded.diagnostics:
-            console.print(f"{path}: {len(errors)} error(s), {len(warnings)} warning(s)", highlight=False)
+            out.line(f"{path}: {len(errors)} error(s), {len(warnings)} warning(s)")
     if fmt is Format.json:
         print(json.dumps({"ok": not failed, "files": report}, indent=2))
     raise typer.Exit(EXIT_INVALID_INPUT if failed else EXIT_OK)
@@ -287,11 +286,10 @@ def main() -> None:
     except (Interrupted, KeyboardInterrupt, Abort):
         _interrupted()
     except FuzzyRulesError as e:
-        from fuzzyrules_cli import render
-        from rich.console import Console
+        from fuzzyrules_cli.text import Out, diagnostic
 
         for d in e.diagnostics:
-            render.diagnostic(Console(stderr=True), d, e.sources)
+            diagnostic(Out(stderr=True), d, e.sources)
         sys.exit(EXIT_INVALID_INPUT)
     except ClickException as e:
         e.show()

@@ -29,10 +29,10 @@ def _console() -> Console:
 
 
 def _fail(console: Console, e: FuzzyRulesError) -> None:
-    from fuzzyrules_cli import render
+    from fuzzyrules_cli.text import Out, diagnostic
 
     for d in e.diagnostics:
-        render.diagnostic(console, d, e.sources)
+        diagnostic(Out.like(console), d, e.sources)
     raise typer.Exit(EXIT_INVALID_INPUT)
 
 
@@ -144,7 +144,7 @@ def _write_all(console: Console, document, jobs, options) -> list[str]:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from fuzzyrules import plot as fplot
-    from fuzzyrules_cli import render
+    from fuzzyrules_cli.text import Out, diagnostic
 
     failed = []
     bar = Progress(TextColumn("[bold]plotting"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
@@ -162,7 +162,7 @@ def _write_all(console: Console, document, jobs, options) -> list[str]:
             except FuzzyRulesError as e:
                 console.print(escape(f"{path.name}: failed"), highlight=False, soft_wrap=True)
                 for d in e.diagnostics:
-                    render.diagnostic(console, d, e.sources or document.sources())
+                    diagnostic(Out.like(console), d, e.sources or document.sources())
                 failed.append(path.name)
             bar.advance(task)
     return failed

@@ -34,10 +34,10 @@ PRESET_HELP = "Navigation stack: 'robust' (default) or 'paper' (the paper's meth
 
 
 def _fail(console: Console, e: FuzzyRulesError) -> None:
-    from fuzzyrules_cli.render import diagnostic
+    from fuzzyrules_cli.text import Out, diagnostic
 
     for d in e.diagnostics:
-        diagnostic(console, d, e.sources)
+        diagnostic(Out.like(console), d, e.sources)
     raise typer.Exit(1)
 
 

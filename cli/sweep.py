@@ -88,10 +88,10 @@ def register(app: typer.Typer) -> None:
             executor = InProcess() if in_process else Dask(workers, scheduler, connect_timeout)
             outcome = _run(console, plan, text, out, executor, force, fail_fast)
         except FuzzyRulesError as e:
-            from fuzzyrules_cli.render import diagnostic
+            from fuzzyrules_cli.text import Out, diagnostic
 
             for d in e.diagnostics:
-                diagnostic(console, d, e.sources)
+                diagnostic(Out.like(console), d, e.sources)
             raise typer.Exit(1) from None
         _report(console, outcome, out)
 

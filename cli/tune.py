@@ -19,10 +19,10 @@ EXIT_INVALID_INPUT = 1
 
 
 def _fail(console, e: FuzzyRulesError) -> None:
-    from fuzzyrules_cli.render import diagnostic
+    from fuzzyrules_cli.text import Out, diagnostic
 
     for d in e.diagnostics:
-        diagnostic(console, d, e.sources)
+        diagnostic(Out.like(console), d, e.sources)
     raise typer.Exit(EXIT_INVALID_INPUT)
 
 

@@ -4,18 +4,16 @@ from __future__ import annotations
 
 import io
 
-from rich.console import Console
-
 from fuzzyrules.errors import Diagnostic, Span
-from fuzzyrules_cli.render import SOURCE_WIDTH, diagnostic
+from fuzzyrules_cli.text import SOURCE_WIDTH, Out, diagnostic
 
 LINE = "".join(f"{i:04d} " for i in range(200))  # 1000 characters: '0000 0001 ...'
 
 
 def rendered(column: int, width: int = 4) -> list[str]:
-    console = Console(file=io.StringIO(), width=300, color_system=None)
-    diagnostic(console, Diagnostic("error", "here", Span("f.rules", 1, column, 1, column + width)), {"f.rules": LINE})
-    return console.file.getvalue().splitlines()
+    out = Out(io.StringIO(), color=False, width=300)
+    diagnostic(out, Diagnostic("error", "here", Span("f.rules", 1, column, 1, column + width)), {"f.rules": LINE})
+    return out.stream.getvalue().splitlines()
 
 
 def test_a_long_line_is_cut_around_the_column_with_the_caret_under_the_span():
@@ -29,9 +27,9 @@ def test_a_long_line_is_cut_around_the_column_with_the_caret_under_the_span():
 
 
 def test_a_short_line_is_shown_whole():
-    console = Console(file=io.StringIO(), width=300, color_system=None)
-    diagnostic(console, Diagnostic("error", "x", Span("f.rules", 1, 5, 1, 8)), {"f.rules": "abc defgh"})
-    assert console.file.getvalue().splitlines()[1:] == ["    1 | abc defgh", "      |     ^^^"]
+    out = Out(io.StringIO(), color=False, width=300)
+    diagnostic(out, Diagnostic("error", "x", Span("f.rules", 1, 5, 1, 8)), {"f.rules": "abc defgh"})
+    assert out.stream.getvalue().splitlines()[1:] == ["    1 | abc defgh", "      |     ^^^"]
 
 
 def test_fuzzy_check_prints_the_first_200_diagnostics_and_counts_the_rest(tmp_path):

@@ -55,6 +55,7 @@ def test_check_imports_the_model_but_not_numba_the_compiler_the_simulator_or_mat
     modules = modules_after("check", "rules/attraction.rules")
     assert loaded(modules, MODEL) == list(MODEL)
     assert loaded(modules, HEAVY) == []
+    assert loaded(modules, ("rich",)) == []  # its output is plain text (fuzzyrules_cli.text)
 
 
 def test_fmt_imports_no_engine():

@@ -152,17 +152,15 @@ def check_evaluator(ev, label: str) -> int:
 
 def render(loaded) -> None:
     """What `fuzzy check` prints (every diagnostic with its source line; the summary of a clean file)."""
-    from rich.console import Console
-
-    from fuzzyrules_cli import render as cli_render
     from fuzzyrules_cli.main import MAX_SHOWN
+    from fuzzyrules_cli.text import Out, diagnostic, summary
 
-    console = Console(file=io.StringIO(), width=100, color_system=None)
+    out = Out(io.StringIO(), color=False, width=100)
     try:
         for d in loaded.diagnostics[:MAX_SHOWN]:
-            cli_render.diagnostic(console, d, loaded.sources)
+            diagnostic(out, d, loaded.sources)
         if loaded.ok:
-            cli_render.summary(console, loaded.document)
+            summary(out, loaded.document)
     except Exception as exc:  # noqa: BLE001
         raise Finding(f"rendering raised {type(exc).__name__}: {exc}") from exc
 
