@@ -3,6 +3,9 @@
 It offers the nodes (`Document`, `Controller`, `Term`, ...), each checking its own local invariants, and
 `footprint` (a term's T1 membership and IT2 lower/upper pair). It stands on `fuzzyrules.shapes` (the shapes'
 mathematics), `errors` and `suggest`; never on the checks or the compiler.
+
+The modules that define nodes do without `from __future__ import annotations`: pydantic would compile each
+annotation's string at class creation (some ms of every start-up). A forward reference is quoted.
 """
 
 from fuzzyrules.model.base import Node, Ref

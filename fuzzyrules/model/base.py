@@ -1,10 +1,9 @@
 """The base of every model node: frozen, strict, carrying its source span out of dumps and reprs."""
 
-from __future__ import annotations
-
 from collections.abc import Callable
+from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PlainValidator, PrivateAttr, model_validator
 
 from fuzzyrules.errors import Span
 
@@ -45,3 +44,23 @@ class Ref(Node):
     """A name used at some place in the source (a variable, a term, a controller, ...)."""
 
     name: str
+
+
+def one_of(*classes: type[Node]) -> Any:
+    """The type of a field that holds one of `classes`: an instance (validated when it was built), or the dict
+    of one, whose `kind` names the class.
+
+    A discriminated union builds the validators of all its members at its first use: for a term's shape,
+    24 classes (about 10 ms of each start-up), when a file uses two or three. Here each class builds its own
+    when it is first used; dumps follow the instance's class, as with the union.
+    """
+    by_kind = {c.model_fields["kind"].default: c for c in classes}
+
+    def validate(value):
+        if isinstance(value, classes):
+            return value
+        if isinstance(value, dict) and value.get("kind") in by_kind:
+            return by_kind[value["kind"]](**value)
+        raise ValueError(f"expected one of {', '.join(by_kind)}; got {type(value).__name__}")
+
+    return Annotated[Any, PlainValidator(validate)]

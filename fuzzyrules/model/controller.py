@@ -1,7 +1,5 @@
 """A controller: its operators, variables and rule sources."""
 
-from __future__ import annotations
-
 import weakref
 from typing import Annotated, Literal, Union
 
@@ -61,7 +59,7 @@ class Settings(Node):
         """The span of the line that set `field`, else `default`."""
         return self.lines.get(field, default)
 
-    def for_output(self, variable: Variable) -> Settings:
+    def for_output(self, variable: Variable) -> "Settings":
         """These settings with the output's own `defuzzify` / `aggregation` lines applied."""
         changes = {k: v for k, v in variable.options.items() if v is not None}
         return self.model_copy(update=changes) if changes else self

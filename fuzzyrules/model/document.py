@@ -1,7 +1,5 @@
 """The root of one `.rules` file, with the documents it uses."""
 
-from __future__ import annotations
-
 from pydantic import Field
 
 from fuzzyrules.model.base import Node
@@ -23,7 +21,7 @@ class Document(Node):
     uses: tuple[Use, ...] = ()
     controllers: tuple[Controller, ...] = ()
     systems: tuple[System, ...] = ()
-    used: tuple[Document, ...] = Field(default=(), exclude=True, repr=False)
+    used: "tuple[Document, ...]" = Field(default=(), exclude=True, repr=False)
 
     def local(self, name: str) -> Controller | System | None:
         """The controller or system called `name` defined in this file."""

@@ -1,12 +1,10 @@
 """Rules: `if ... then ...` lines and inference tables, which expand to the same `Rule`s."""
 
-from __future__ import annotations
-
-from typing import Annotated, Literal, Union
+from typing import Literal
 
 from pydantic import Field
 
-from fuzzyrules.model.base import Node, Ref
+from fuzzyrules.model.base import Node, Ref, one_of
 
 ACTIVATIONS = ("general", "first", "last", "highest", "lowest", "proportional", "threshold")
 COMPARISONS = ("lt", "le", "eq", "ne", "ge", "gt")
@@ -48,25 +46,25 @@ class AndExpr(Node):
     """A conjunction; evaluated with the controller's t-norm."""
 
     kind: Literal["and"] = "and"
-    operands: tuple[Expr, ...]
+    operands: "tuple[Expr, ...]"
 
 
 class OrExpr(Node):
     """A disjunction; evaluated with the controller's s-norm."""
 
     kind: Literal["or"] = "or"
-    operands: tuple[Expr, ...]
+    operands: "tuple[Expr, ...]"
 
 
 class NotExpr(Node):
     """The standard complement 1 - mu of a sub-expression."""
 
     kind: Literal["not"] = "not"
-    operand: Expr
+    operand: "Expr"
 
 
-Expr = Annotated[Union[Proposition, AndExpr, OrExpr, NotExpr], Field(discriminator="kind")]
-# AndExpr, OrExpr and NotExpr refer to Expr before it exists: their validators are built on first use
+Expr = one_of(Proposition, AndExpr, OrExpr, NotExpr)
+# AndExpr, OrExpr and NotExpr refer to Expr before it exists (quoted): their validators are built on first use
 # (`Node` defers every build), when the module namespace holds it.
 
 
@@ -136,11 +134,15 @@ class RuleTable(Node):
 
     def rules(self) -> tuple[Rule, ...]:
         """The table as rules: `if row is R and column is C [and condition] then out_k is cell_k`, by rows."""
-        # The propositions of a row's label and of each column are built once and shared by the cells.
+        # The propositions of a row's label and of each column are built once and shared by the cells. The
+        # parts come from this validated table and none of these classes has an invariant, so the nodes are
+        # constructed without validation: the same nodes, without building four validators on first use and
+        # validating every rule again at each expansion (about 10 ms of `fuzzy check`'s start-up).
         rules = []
-        columns = [Proposition(variable=self.column_variable, term=c, span=c.span) for c in self.columns]
+        columns = [Proposition.model_construct(variable=self.column_variable, term=c, span=c.span)
+                   for c in self.columns]
         for row in self.rows:
-            label = Proposition(variable=self.row_variable, term=row.label, span=row.label.span)
+            label = Proposition.model_construct(variable=self.row_variable, term=row.label, span=row.label.span)
             for j, cell in enumerate(row.cells):
                 if not cell or j >= len(self.columns):
                     continue
@@ -148,12 +150,11 @@ class RuleTable(Node):
                 operands = (label, columns[j])
                 if self.condition is not None:
                     operands += (self.condition,)
-                antecedent = AndExpr(operands=operands, span=span)
-                consequents = tuple(
-                    Assignment(variable=out, term=term, span=term.span) for out, term in zip(self.outputs, cell)
-                )
-                rules.append(Rule(antecedent=antecedent, consequents=consequents, span=span))
+                antecedent = AndExpr.model_construct(operands=operands, span=span)
+                consequents = tuple(Assignment.model_construct(variable=out, term=term, span=term.span)
+                                    for out, term in zip(self.outputs, cell))
+                rules.append(Rule.model_construct(antecedent=antecedent, consequents=consequents, span=span))
         return tuple(rules)
 
 
-RuleSource = Annotated[Union[RulesBlock, RuleTable], Field(discriminator="kind")]
+RuleSource = one_of(RulesBlock, RuleTable)

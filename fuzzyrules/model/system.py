@@ -1,7 +1,5 @@
 """Hierarchical systems: layers of controller instances wired to each other by name."""
 
-from __future__ import annotations
-
 from typing import Literal
 
 from fuzzyrules.model.base import Node, Ref

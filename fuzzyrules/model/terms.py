@@ -4,13 +4,11 @@ A `Term` declares its nominal (type-1) shape and, optionally, how its FOU is bui
 to both T1 and IT2. Parameter names match the kernels in `fuzzyrules.shapes`.
 """
 
-from __future__ import annotations
+from typing import Literal
 
-from typing import Annotated, Literal, Union, get_args
+from pydantic import ValidationInfo, field_validator
 
-from pydantic import Field, ValidationInfo, field_validator
-
-from fuzzyrules.model.base import Node, Ref, invariant
+from fuzzyrules.model.base import Node, Ref, invariant, one_of
 from fuzzyrules.shapes import parameter_problem, problem
 
 
@@ -277,17 +275,14 @@ class Formula(Node):
         return {"text": self.text}
 
 
-Shape = Annotated[
-    Union[Triangle, Trapezoid, Gaussian, Gaussian2, Bell, Sigmoid, ZShape, SShape, PiShape, Rectangle, Ramp, Spike,
+SHAPES = (Triangle, Trapezoid, Gaussian, Gaussian2, Bell, Sigmoid, ZShape, SShape, PiShape, Rectangle, Ramp, Spike,
           Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Elliptic, Discrete, Constant,
-          Linear,
-          Formula],
-    Field(discriminator="kind"),
-]
+          Linear, Formula)
+"""What a term's shape may be: a membership function or a consequent value."""
 
-MEMBERSHIP_SHAPES: dict[str, type] = {
-    cls.model_fields["kind"].default: cls for cls in get_args(get_args(Shape)[0]) if issubclass(cls, _Shape)
-}
+Shape = one_of(*SHAPES)
+
+MEMBERSHIP_SHAPES: dict[str, type] = {cls.model_fields["kind"].default: cls for cls in SHAPES if issubclass(cls, _Shape)}
 """DSL name -> shape class, for the membership functions a user may call by name (the union's `_Shape`s, in
 its order)."""
 
@@ -357,9 +352,7 @@ class IntervalFou(Node):
     hi: float
 
 
-Fou = Annotated[
-    Union[SigmaFou, MeanFou, WidthFou, LowerScaledFou, ExplicitFou, IntervalFou], Field(discriminator="kind")
-]
+Fou = one_of(SigmaFou, MeanFou, WidthFou, LowerScaledFou, ExplicitFou, IntervalFou)
 
 
 class Term(Node):

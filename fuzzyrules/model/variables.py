@@ -1,7 +1,5 @@
 """Linguistic variables: a name, a universe [lo, hi] with a unit, and their terms."""
 
-from __future__ import annotations
-
 from typing import Literal
 
 from fuzzyrules.model.base import Node
