@@ -51,7 +51,7 @@ class Settings(Node):
     resolution: int = 1000
     sampling: Literal["midpoint", "inclusive", "left"] = "midpoint"
     reducer: Literal["km", "ekm", "eiasc", "exhaustive"] = "km"
-    activation: Activation = Activation()
+    activation: Activation = Activation.model_construct()  # all defaults: no validator built at import
     lines: dict[str, Span] = Field(default_factory=dict, exclude=True, repr=False)
     """Where each stated setting was written (field name -> span of its line), for diagnostics."""
 
