@@ -114,14 +114,6 @@ def trajectory_csv(result, index: int = 0) -> str:
     return buffer.getvalue()
 
 
-def _png(figure) -> bytes:
-    import io
-
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", dpi=120)
-    return buffer.getvalue()
-
-
 def _summary(console: Console, metrics: dict, title: str) -> None:
     from rich.table import Table
 
@@ -158,50 +150,17 @@ def register(app: typer.Typer) -> None:
 
         Writes trajectory.csv, metrics.json and trajectory.png, and prints a summary.
         """
-        import json
+        from fuzzyrules_cli import figure_worker
 
-        from fuzzyrules.sim.loop import Options, simulate
-
-        console = _console()
+        # the figure's process imports matplotlib on the other core while this one starts up and runs
+        worker = figure_worker.start()
         try:
-            s = load(scenario)
-            options = Options(kind=kind.value, fou_scale=fou_scale, sensor_noise=sensor_noise,
-                              target_noise=target_noise, wheel_slip=wheel_slip, preset=preset.value)
-            with _progress(console, f"{s.name} ({kind.value})") as bar:
-                task = bar.add_task("run", total=s.control.t_max)
-                ready("running")
-                result = simulate([s], [seed], options, progress=lambda t, _: bar.update(task, completed=t))
-        except FuzzyRulesError as e:
-            _fail(console, e)
-        from fuzzyrules.plot.trajectory import save_gif, trajectory_figure
-        from fuzzyrules.sim.metrics import UNITS
-
-        def units_of(m: dict) -> dict:
-            return {k: UNITS[k] for k in m if k in UNITS}
-
-        folder = out or Path("out") / f"{_safe(s.name)}-{kind.value}-s{seed}"
-        metrics = result.metrics[0]
-        # everything is rendered before the first file is written, and the files are renamed into place
-        # together with Ctrl-C held: an interruption leaves all of them or none
-        files = {folder / "trajectory.csv": trajectory_csv(result),
-                 folder / "metrics.json": json.dumps({**metrics, "units": units_of(metrics)}, indent=2) + "\n",
-                 folder / "trajectory.png": _png(trajectory_figure(result, s, 0))}
-        animation = {}
-        try:
-            if gif:
-                animation[folder / "trajectory.gif"] = temporary_beside(folder / "trajectory.gif", ".gif")
-                ready("animating")
-                with _frames_progress(console) as (bar, task):
-                    save_gif(result, s, 0, animation[folder / "trajectory.gif"],
-                             progress=lambda done, total: bar.update(task, completed=done, total=total))
-            write_files(files, animation)
-        except OSError as e:
-            _fail(console, FuzzyRulesError([error(f"cannot write {folder}: {e.strerror or e}")]))
+            _simulate(scenario, kind, seed, out, gif, worker, dict(
+                fou_scale=fou_scale, sensor_noise=sensor_noise, target_noise=target_noise, wheel_slip=wheel_slip,
+                preset=preset.value))
         finally:
-            for tmp in animation.values():
-                tmp.unlink(missing_ok=True)  # renamed into place, or left over by a failure
-        _summary(console, metrics, f"{s.name}, {kind.value}, seed {seed}")
-        console.print(f"wrote {folder}/trajectory.csv, metrics.json, trajectory.png" + (", trajectory.gif" if gif else ""))
+            if worker is not None:
+                worker.close()
 
     @app.command("scenario")
     def scenario_command(
@@ -280,6 +239,59 @@ def register(app: typer.Typer) -> None:
             render_report(console, report, out)
         except OSError as e:
             _fail(console, FuzzyRulesError([error(f"cannot write {out}: {e.strerror or e}")]))
+
+
+
+def _simulate(scenario: str, kind: Kind, seed: int, out: Path | None, gif: bool, worker, options: dict) -> None:
+    """`fuzzy simulate`'s work: run, render the three files (the figure in `worker` when there is one), write
+    them, print the summary."""
+    import json
+
+    from fuzzyrules.sim.loop import Options, simulate
+    from fuzzyrules_cli import figure_worker
+
+    console = _console()
+    try:
+        s = load(scenario)
+        with _progress(console, f"{s.name} ({kind.value})") as bar:
+            task = bar.add_task("run", total=s.control.t_max)
+            ready("running")
+            result = simulate([s], [seed], Options(kind=kind.value, **options),
+                              progress=lambda t, _: bar.update(task, completed=t))
+    except FuzzyRulesError as e:
+        _fail(console, e)
+    if worker is not None:
+        worker.send(result, s, 0)  # it draws while the CSV and the JSON are rendered here
+    from fuzzyrules.sim.metrics import UNITS
+
+    def units_of(m: dict) -> dict:
+        return {k: UNITS[k] for k in m if k in UNITS}
+
+    folder = out or Path("out") / f"{_safe(s.name)}-{kind.value}-s{seed}"
+    metrics = result.metrics[0]
+    # everything is rendered before the first file is written, and the files are renamed into place
+    # together with Ctrl-C held: an interruption leaves all of them or none
+    files = {folder / "trajectory.csv": trajectory_csv(result),
+             folder / "metrics.json": json.dumps({**metrics, "units": units_of(metrics)}, indent=2) + "\n"}
+    files[folder / "trajectory.png"] = worker.png() if worker is not None else figure_worker.png_bytes(result, s, 0)
+    animation = {}
+    try:
+        if gif:
+            from fuzzyrules.plot.gif import save_gif
+
+            animation[folder / "trajectory.gif"] = temporary_beside(folder / "trajectory.gif", ".gif")
+            ready("animating")
+            with _frames_progress(console) as (bar, task):
+                save_gif(result, s, 0, animation[folder / "trajectory.gif"],
+                         progress=lambda done, total: bar.update(task, completed=done, total=total))
+        write_files(files, animation)
+    except OSError as e:
+        _fail(console, FuzzyRulesError([error(f"cannot write {folder}: {e.strerror or e}")]))
+    finally:
+        for tmp in animation.values():
+            tmp.unlink(missing_ok=True)  # renamed into place, or left over by a failure
+    _summary(console, metrics, f"{s.name}, {kind.value}, seed {seed}")
+    console.print(f"wrote {folder}/trajectory.csv, metrics.json, trajectory.png" + (", trajectory.gif" if gif else ""))
 
 
 def _list(console: Console) -> None:

@@ -1,0 +1,114 @@
+"""trajectory.png drawn in a second process, on the machine's other core, while the simulation runs.
+
+`start()` launches `python -m fuzzyrules_cli.figure_worker` when `fuzzy simulate` begins. The child imports
+matplotlib and the figure code (about half a second, the largest part of drawing the figure) while the
+command loads the scenario, compiles the controllers and runs the loop; `Worker.send(result, scenario)` then
+hands it the run (pickled, on its stdin) and `Worker.png()` reads the PNG back (on its stdout). The child
+draws with the same `trajectory_figure` and `savefig` call as the command would in-process (`png_bytes`), so
+the bytes are the same; the command writes the file, atomically, with the others.
+
+The child never outlives the command: it is in a session of its own, so a Ctrl-C reaches only the command,
+which kills it (`close`); a command that dies closes the pipe, and the child, reading end-of-file, exits.
+A child that fails makes `png()` raise `FigureFailed` with the child's last line of error.
+FUZZYRULES_FIGURE_PROCESS=0 draws in-process instead (so does a machine where no process can be started).
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import struct
+import subprocess
+import sys
+import tempfile
+
+VARIABLE = "FUZZYRULES_FIGURE_PROCESS"
+DPI = 120
+_HEADER = struct.Struct("<Q")
+
+
+class FigureFailed(RuntimeError):
+    """The figure process could not draw trajectory.png."""
+
+
+def png_bytes(result, scenario, index: int = 0) -> bytes:
+    """trajectory.png of robot `index`: the figure the command writes (in-process or in the child)."""
+    import io
+
+    from fuzzyrules.plot.trajectory import trajectory_figure
+
+    buffer = io.BytesIO()
+    trajectory_figure(result, scenario, index).savefig(buffer, format="png", dpi=DPI)
+    return buffer.getvalue()
+
+
+class Worker:
+    """A started figure process: `send` the run once, then `png()`; `close()` always."""
+
+    def __init__(self, process: subprocess.Popen, errors) -> None:
+        self.process, self.errors = process, errors
+
+    def send(self, result, scenario, index: int = 0) -> None:
+        """Hand the run to the child (it starts drawing at once)."""
+        data = pickle.dumps((result, scenario, index), protocol=pickle.HIGHEST_PROTOCOL)
+        try:
+            self.process.stdin.write(_HEADER.pack(len(data)) + data)
+            self.process.stdin.close()
+        except OSError:  # the child is gone: png() reports why
+            pass
+
+    def png(self) -> bytes:
+        """The PNG's bytes, once the child has drawn them (it then exits)."""
+        head = self.process.stdout.read(_HEADER.size)
+        data = self.process.stdout.read(_HEADER.unpack(head)[0]) if len(head) == _HEADER.size else b""
+        code = self.process.wait()
+        if code != 0 or not data:
+            self.errors.seek(0)
+            lines = self.errors.read().decode("utf-8", "replace").strip().splitlines()
+            raise FigureFailed(f"the process drawing trajectory.png failed (exit {code})"
+                               + (f": {lines[-1]}" if lines else ""))
+        return data
+
+    def close(self) -> None:
+        """Stop the child if it still runs (an interrupted or failed command), and release its pipes."""
+        if self.process.poll() is None:
+            self.process.kill()
+        self.process.wait()
+        for stream in (self.process.stdin, self.process.stdout, self.errors):
+            try:
+                stream.close()
+            except OSError:
+                pass
+
+
+def start() -> Worker | None:
+    """A figure process importing its modules, or None (FUZZYRULES_FIGURE_PROCESS=0, or none could start)."""
+    if os.environ.get(VARIABLE) == "0":
+        return None
+    errors = tempfile.TemporaryFile()
+    try:
+        process = subprocess.Popen([sys.executable, "-m", "fuzzyrules_cli.figure_worker"], stdin=subprocess.PIPE,
+                                   stdout=subprocess.PIPE, stderr=errors, start_new_session=True)
+    except OSError:
+        errors.close()
+        return None
+    return Worker(process, errors)
+
+
+def main() -> int:
+    """The child: import, read one pickled (result, scenario, index), write its PNG; nothing read: exit 0."""
+    source, sink = sys.stdin.buffer, sys.stdout.buffer
+    import fuzzyrules.plot.trajectory  # noqa: F401  the expensive part, done while the command runs
+
+    head = source.read(_HEADER.size)
+    if len(head) < _HEADER.size:  # the command ended without a figure (an error, or Ctrl-C)
+        return 0
+    result, scenario, index = pickle.loads(source.read(_HEADER.unpack(head)[0]))
+    data = png_bytes(result, scenario, index)
+    sink.write(_HEADER.pack(len(data)) + data)
+    sink.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
