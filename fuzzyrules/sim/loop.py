@@ -177,6 +177,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
     ticks = int(np.ceil(c.t_max / c.period))
     log = _Log(ticks + 1, n)
     path = np.zeros((n, 2))  # reactive, deliberative [mm]
+    everyone = np.arange(n)
     min_clearance = clearance(worlds, pose[:, :2]) - body.radius  # the start pose counts too
     finished_at = np.full(n, np.nan)
 
@@ -237,11 +238,11 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
         log.record(k, t, pose, (v_r, v_l), mode, ref, estimate, running)
         if k == ticks or not moving.any():
             break
-        phase = np.isin(mode, (TRACK, APPROACH)).astype(int)
+        phase = ((mode == TRACK) | (mode == APPROACH)).astype(int)  # np.isin's bits, a tenth of its calls
         speed = np.abs(v_r + v_l) / 2
         for step in range(substeps):
             pose = np.where(moving[:, None], step_exact(pose, v_r, v_l, c.dt, body.wheel_base), pose)
-            np.add.at(path, (np.arange(n), phase), np.where(moving, speed * c.dt, 0.0))
+            path[everyone, phase] += np.where(moving, speed * c.dt, 0.0)  # one index per robot: np.add.at's sums
             gap = clearance(worlds, pose[:, :2]) - body.radius
             min_clearance = np.minimum(min_clearance, np.where(moving, gap, np.inf))
             hit = moving & (gap < 0)

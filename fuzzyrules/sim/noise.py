@@ -48,11 +48,32 @@ def _seeds(seed: ArrayLike) -> np.ndarray:
     return s.reshape(-1)
 
 
+_MASK, _GOLDEN_INT, _M1_INT, _M2_INT = 2**64 - 1, int(_GOLDEN), int(_M1), int(_M2)
+
+
+def _mix_int(z: int) -> int:
+    """`_mix` of one value in Python integers (the same bits: exact arithmetic, reduced mod 2**64)."""
+    z = (z + _GOLDEN_INT) & _MASK
+    z = ((z ^ (z >> 30)) * _M1_INT) & _MASK
+    z = ((z ^ (z >> 27)) * _M2_INT) & _MASK
+    return z ^ (z >> 31)
+
+
+def _uniform_one(seed: int, stream: int, step: int, channels: int, tag: int) -> np.ndarray:
+    """`_uniform` of one robot: a one-robot simulation draws every tick, and the dozens of numpy calls on
+    1-element arrays cost more than these integer operations (then the same float64 operations)."""
+    h = _mix_int(_mix_int(_mix_int(seed) ^ stream) ^ step)
+    return np.array([[((_mix_int(_mix_int(h ^ c) ^ tag) >> 11) + 0.5) * 2.0**-53 for c in range(channels)]])
+
+
 def _uniform(seed: ArrayLike, stream: int, step: int, channels: int, tag: int) -> np.ndarray:
     """(N, channels) floats ``(k + 1/2) 2**-53`` in (0, 1) from the top 53 bits of the hash."""
     if channels < 0:
         raise ValueError(f"expected channels >= 0, but got {channels}")
-    h = _mix(_mix(_mix(_seeds(seed)) ^ _counter("stream", stream)) ^ _counter("step", step))
+    seeds, stream, step = _seeds(seed), _counter("stream", stream), _counter("step", step)
+    if seeds.shape == (1,):
+        return _uniform_one(int(seeds[0]), int(stream), int(step), channels, tag)
+    h = _mix(_mix(_mix(seeds) ^ stream) ^ step)
     ch = np.arange(channels, dtype=np.uint64)
     bits = _mix(_mix(h[:, None] ^ ch[None, :]) ^ np.uint64(tag))
     return ((bits >> np.uint64(11)).astype(np.float64) + 0.5) * 2.0**-53

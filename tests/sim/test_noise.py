@@ -75,3 +75,18 @@ def test_bad_counters_raise():
     with pytest.raises(ValueError, match="seeds"):
         uniform(np.array([-1]), 0, 0, 2)
     assert uniform(3, 0, 0, 2).shape == (1, 2)  # a scalar seed is a batch of one
+
+
+def test_one_robot_path_gives_the_batch_paths_bits():
+    # a one-robot batch draws through Python integers (noise._uniform_one), a larger one through numpy
+    from fuzzyrules.sim import noise
+
+    rng = np.random.default_rng(7)
+    seeds = np.concatenate([SEEDS, rng.integers(0, 2**63, 200, dtype=np.uint64) * np.uint64(2) + np.uint64(1)])
+    for stream, step in [(0, 0), (1, 17), (4, 2**40), (2**64 - 1, 2**64 - 1), (3, int(rng.integers(2**62)))]:
+        for draw in (uniform, normal):
+            batch = draw(seeds, stream, step, 8)
+            for i in range(0, len(seeds), 7):
+                assert draw(seeds[i:i + 1], stream, step, 8).tobytes() == batch[i:i + 1].tobytes()
+    assert noise._mix_int(0) == int(noise._mix(np.array([0], dtype=np.uint64))[0]) == 0xE220A8397B1DCDAF  # splitmix64(0)
+    assert uniform(np.array([5]), 1, 2, 0).shape == (1, 0)
