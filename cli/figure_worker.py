@@ -58,16 +58,17 @@ class Worker:
             pass
 
     def png(self) -> bytes:
-        """The PNG's bytes, once the child has drawn them (it then exits)."""
+        """The PNG's bytes, once the child has drawn them (it then exits, unwaited: `close` reaps it)."""
         head = self.process.stdout.read(_HEADER.size)
-        data = self.process.stdout.read(_HEADER.unpack(head)[0]) if len(head) == _HEADER.size else b""
+        size = _HEADER.unpack(head)[0] if len(head) == _HEADER.size else -1
+        data = self.process.stdout.read(size) if size > 0 else b""
+        if size > 0 and len(data) == size:  # whole: the child's exit is not waited for here (`close` reaps it)
+            return data
         code = self.process.wait()
-        if code != 0 or not data:
-            self.errors.seek(0)
-            lines = self.errors.read().decode("utf-8", "replace").strip().splitlines()
-            raise FigureFailed(f"the process drawing trajectory.png failed (exit {code})"
-                               + (f": {lines[-1]}" if lines else ""))
-        return data
+        self.errors.seek(0)
+        lines = self.errors.read().decode("utf-8", "replace").strip().splitlines()
+        raise FigureFailed(f"the process drawing trajectory.png failed (exit {code})"
+                           + (f": {lines[-1]}" if lines else ""))
 
     def close(self) -> None:
         """Stop the child if it still runs (an interrupted or failed command), and release its pipes."""
@@ -107,7 +108,7 @@ def main() -> int:
     data = png_bytes(result, scenario, index)
     sink.write(_HEADER.pack(len(data)) + data)
     sink.flush()
-    return 0
+    os._exit(0)  # done: the interpreter's teardown (matplotlib, numba) would only delay the command's exit
 
 
 if __name__ == "__main__":

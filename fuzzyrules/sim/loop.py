@@ -302,10 +302,12 @@ def _command(mode, pose, ref, finals, fuzzy_wheels, smc, goto, wheel_base):
     smc_r, smc_l = unicycle_to_wheels(v, w, wheel_base)
     v, w = approach.control(pose, finals, goto)
     app_r, app_l = unicycle_to_wheels(v, w, wheel_base)
-    v_r = np.select([mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH],
-                    [fuzzy_wheels[:, 0], fuzzy_wheels[:, 2], smc_r, app_r], 0.0)
-    v_l = np.select([mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH],
-                    [fuzzy_wheels[:, 1], fuzzy_wheels[:, 3], smc_l, app_l], 0.0)
+    # one mode per robot, so these nested wheres are np.select's choice (at a third of its cost on small batches)
+    attract, avoid, track, near = mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH
+    v_r = np.where(attract, fuzzy_wheels[:, 0], np.where(avoid, fuzzy_wheels[:, 2],
+                                                         np.where(track, smc_r, np.where(near, app_r, 0.0))))
+    v_l = np.where(attract, fuzzy_wheels[:, 1], np.where(avoid, fuzzy_wheels[:, 3],
+                                                         np.where(track, smc_l, np.where(near, app_l, 0.0))))
     return v_r, v_l
 
 
