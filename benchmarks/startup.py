@@ -9,13 +9,18 @@ the median of the pairwise ratios A/B. The targets (issue 12): `fuzzy --help` an
 `python -c "import numpy, lark, pydantic, typer"`. `fuzzy eval` and `fuzzy simulate` are shown against the
 second yardstick and against `python -c pass`, for reference.
 
-    .venv/bin/python benchmarks/startup.py --phases [--rounds N]
+    .venv/bin/python benchmarks/startup.py --phases [--rounds N] [--preset paper]
 
 times the phases of `fuzzy simulate` on the three paper scenarios, T1 and IT2 (issue 20's "at most 1.3x
 its start-up"): start-up is the time from the process's creation to its first control tick (interpreter,
 imports, the scenario parsed and checked, the controllers parsed, checked and compiled, the numba kernels
 loaded from the cache); the run is the loop and the metrics; the outputs are trajectory.csv, metrics.json,
 trajectory.png (matplotlib imported, drawn, saved) and the summary. Whole / start-up is the ratio.
+`fuzzy simulate` draws the figure in a second process started with the command (cli/figure_worker.py), which
+competes with the start-up for the CPU on a loaded machine: each round also runs the command with the figure
+drawn in-process (FUZZYRULES_FIGURE_PROCESS=0, as before), alternately, and the last column is whole /
+the start-up of those runs, so that a start-up slowed by the second process cannot flatter the ratio.
+`--preset paper` passes the preset on; the load average is printed with every row.
 """
 
 from __future__ import annotations
@@ -79,30 +84,44 @@ def measure(command: list[str], yardstick: list[str], rounds: int) -> dict:
 PAPER = ("fig13", "fig14", "fig15")
 
 
-def phases(rounds: int) -> None:
-    """Medians over `rounds` runs of each paper scenario and type: start-up, run, outputs, whole / start-up."""
+def _phases_of(command: list[str], env: dict) -> dict:
+    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=env)
+    line = next((x for x in done.stderr.splitlines() if x.startswith("PHASES ")), None)
+    if done.returncode != 0 or line is None:
+        raise SystemExit(f"{' '.join(command)} failed: {done.stderr[-500:]}")
+    return json.loads(line.removeprefix("PHASES "))
+
+
+def phases(rounds: int, preset: str | None = None) -> None:
+    """Medians over `rounds` runs of each paper scenario and type: start-up, run, outputs, whole / start-up;
+    each round also runs the in-process figure (`inline`), alternately."""
     driver = [PY, str(ROOT / "benchmarks" / "simulate_phases.py")]
-    print(f"{'fuzzy simulate':22} {'start-up s':>10} {'run s':>8} {'outputs s':>9} {'whole s':>8} "
-          f"{'whole/start-up':>14}  target <= 1.3")
+    ours = {**os.environ}
+    inline = {**os.environ, "FUZZYRULES_FIGURE_PROCESS": "0"}
+    print(f"{'fuzzy simulate':22} {'start-up s':>10} {'run s':>6} {'outputs s':>9} {'whole s':>7} "
+          f"{'whole/start-up':>14} {'inline: start-up':>16} {'whole s':>7} {'whole/start-up':>14} "
+          f"{'ours whole/inline start-up':>26}  load  (target <= 1.3)")
     with tempfile.TemporaryDirectory() as out:
         for name in PAPER:
             for kind in ("t1", "it2"):
-                command = [*driver, name, "--type", kind, "--out", out]
-                subprocess.run(command, cwd=ROOT, capture_output=True)  # warm-up: caches
-                got = []
+                command = [*driver, name, "--type", kind, "--out", out, *(["--preset", preset] if preset else [])]
+                _phases_of(command, ours), _phases_of(command, inline)  # warm-up: caches
+                got, base = [], []
                 for _ in range(rounds):
-                    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
-                    line = next((x for x in done.stderr.splitlines() if x.startswith("PHASES ")), None)
-                    if done.returncode != 0 or line is None:
-                        raise SystemExit(f"{' '.join(command)} failed: {done.stderr[-500:]}")
-                    got.append(json.loads(line.removeprefix("PHASES ")))
-                start = statistics.median(g["first tick"] for g in got)
-                run = statistics.median(g["simulated"] - g["first tick"] for g in got)
-                rest = statistics.median(g["exit"] - g["simulated"] for g in got)
-                whole = statistics.median(g["exit"] for g in got)
-                ratio = statistics.median(g["exit"] / g["first tick"] for g in got)
-                print(f"{name + ' ' + kind:22} {start:10.2f} {run:8.2f} {rest:9.2f} {whole:8.2f} {ratio:14.2f}",
-                      flush=True)
+                    got.append(_phases_of(command, ours))
+                    base.append(_phases_of(command, inline))
+                med = statistics.median
+                start = med(g["first tick"] for g in got)
+                run = med(g["simulated"] - g["first tick"] for g in got)
+                rest = med(g["exit"] - g["simulated"] for g in got)
+                whole = med(g["exit"] for g in got)
+                ratio = med(g["exit"] / g["first tick"] for g in got)
+                b_start, b_whole = med(b["first tick"] for b in base), med(b["exit"] for b in base)
+                b_ratio = med(b["exit"] / b["first tick"] for b in base)
+                strict = med(g["exit"] / b["first tick"] for g, b in zip(got, base))
+                load = " ".join(f"{x:.1f}" for x in os.getloadavg())
+                print(f"{name + ' ' + kind:22} {start:10.2f} {run:6.2f} {rest:9.2f} {whole:7.2f} {ratio:14.2f} "
+                      f"{b_start:16.2f} {b_whole:7.2f} {b_ratio:14.2f} {strict:26.2f}  {load}", flush=True)
 
 
 def byte_compile() -> None:
@@ -119,11 +138,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rounds", type=int, default=None, help="paired runs per row (default 15; --phases: 3)")
     p.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write the figures here")
     p.add_argument("--phases", action="store_true", help="the phases of fuzzy simulate on the paper scenarios")
+    p.add_argument("--preset", choices=("robust", "paper"), default=None, help="--phases: the navigation preset")
     args = p.parse_args(argv)
     print(machine_info())
     byte_compile()
     if args.phases:
-        phases(args.rounds or 3)
+        phases(args.rounds or 3, args.preset)
         return 0
     print(f"{'command':48} {'yardstick':36} {'A med s':>8} {'B med s':>8} {'A/B med':>8} {'[min, max]':>14} target")
     figures = []

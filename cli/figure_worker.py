@@ -3,7 +3,7 @@
 `start()` launches `python -m fuzzyrules_cli.figure_worker` when `fuzzy simulate` begins. The child imports
 matplotlib and the figure code (about half a second, the largest part of drawing the figure) while the
 command loads the scenario, compiles the controllers and runs the loop; `Worker.send(result, scenario)` then
-hands it the run (pickled, on its stdin) and `Worker.png()` reads the PNG back (on its stdout). The child
+hands it the run and a `Sketch` of the scenario (pickled, on its stdin) and `Worker.png()` reads the PNG back (on its stdout). The child
 draws with the same `trajectory_figure` and `savefig` call as the command would in-process (`png_bytes`), so
 the bytes are the same; the command writes the file, atomically, with the others.
 
@@ -31,6 +31,23 @@ class FigureFailed(RuntimeError):
     """The figure process could not draw trajectory.png."""
 
 
+class Sketch:
+    """What the trajectory figure reads of a scenario (its name, the robot's radius, `build_world()`'s obstacles
+    and arena) as plain values: the child unpickles it without the scenario's model or the simulator's compiled
+    geometry (pydantic models, numba), which it would otherwise import for nothing."""
+
+    def __init__(self, scenario) -> None:
+        from types import SimpleNamespace
+
+        world = scenario.build_world()
+        self.name = scenario.name
+        self.robot = SimpleNamespace(radius=scenario.robot.radius)
+        self.world = SimpleNamespace(circles=world.circles, polygons=tuple(world.polygons), arena=world.arena)
+
+    def build_world(self):
+        return self.world
+
+
 def png_bytes(result, scenario, index: int = 0) -> bytes:
     """trajectory.png of robot `index`: the figure the command writes (in-process or in the child)."""
     import io
@@ -50,7 +67,7 @@ class Worker:
 
     def send(self, result, scenario, index: int = 0) -> None:
         """Hand the run to the child (it starts drawing at once)."""
-        data = pickle.dumps((result, scenario, index), protocol=pickle.HIGHEST_PROTOCOL)
+        data = pickle.dumps((result, Sketch(scenario), index), protocol=pickle.HIGHEST_PROTOCOL)
         try:
             self.process.stdin.write(_HEADER.pack(len(data)) + data)
             self.process.stdin.close()

@@ -7,6 +7,7 @@ import os
 import tempfile
 from contextlib import suppress
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.collections import LineCollection
@@ -21,7 +22,9 @@ from fuzzyrules.plot.scene import (
     setup_axes,
 )
 from fuzzyrules.sim.result import FOLLOW, MODES, SimResult
-from fuzzyrules.sim.scenario import Scenario
+
+if TYPE_CHECKING:  # annotations only: drawing needs no scenario model (a figure process imports this)
+    from fuzzyrules.sim.scenario import Scenario
 
 GIF_BOX, GIF_DPI = (4.6, 3.8), 80
 """Inches: the largest data area of a GIF frame; its resolution."""

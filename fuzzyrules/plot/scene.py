@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.collections import LineCollection
@@ -22,7 +23,9 @@ from matplotlib.patches import Circle, Polygon, Rectangle
 from matplotlib.transforms import offset_copy
 
 from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, FOLLOW, TRACK, SimResult
-from fuzzyrules.sim.scenario import Scenario
+
+if TYPE_CHECKING:  # annotations only: drawing needs no scenario model (a figure process imports this)
+    from fuzzyrules.sim.scenario import Scenario
 
 RUNNING = (ATTRACT, AVOID, TRACK, APPROACH, FOLLOW)
 """The modes a robot drives in (the others are terminal)."""

@@ -14,6 +14,7 @@ markers, bodies, the artists' gids) is `fuzzyrules.plot.scene`; the GIF is `fuzz
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
@@ -27,7 +28,9 @@ from fuzzyrules.plot.scene import (
     setup_axes, text_box,
 )
 from fuzzyrules.sim.result import FOLLOW, MODES, SimResult
-from fuzzyrules.sim.scenario import Scenario
+
+if TYPE_CHECKING:  # annotations only: drawing needs no scenario model (a figure process imports this)
+    from fuzzyrules.sim.scenario import Scenario
 
 __all__ = ["GIF_MAX_FRAMES", "MODE_COLORS", "RUNNING", "comparison_figure", "gif_frames", "legend_handles",
            "mode_segments", "save_gif", "trajectory_figure"]

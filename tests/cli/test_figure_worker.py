@@ -93,3 +93,15 @@ def test_ctrl_c_during_the_run_exits_130_writes_nothing_and_leaves_no_figure_pro
     assert result.stderr == "fuzzy: interrupted\n"
     assert files_in(out) == []
     assert _processes_marked(mark) == []  # the command killed and reaped its child before it exited
+
+
+def test_the_child_imports_the_figure_code_without_numba_or_the_scenario_model():
+    import json
+    import subprocess
+    import sys
+
+    code = ("import json, sys, pickle, fuzzyrules.plot.trajectory, fuzzyrules_cli.figure_worker, fuzzyrules.sim.result\n"
+            "print(json.dumps(sorted(sys.modules)))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=HANG)
+    modules = set(json.loads(done.stdout))
+    assert not {"numba", "fuzzyrules.sim.scenario", "fuzzyrules.robot.world", "fuzzyrules.sim.loop"} & modules
