@@ -1,16 +1,17 @@
 """trajectory.png drawn in a second process, on the machine's other core, while the simulation runs.
 
-`start()` launches `python -m fuzzyrules_cli.figure_worker` when `fuzzy simulate` begins. The child imports
-matplotlib and the figure code (about half a second, the largest part of drawing the figure) while the
-command loads the scenario, compiles the controllers and runs the loop; `Worker.send(result, scenario)` then
-hands it the run and a `Sketch` of the scenario (pickled, on its stdin) and `Worker.png()` reads the PNG back (on its stdout). The child
-draws with the same `trajectory_figure` and `savefig` call as the command would in-process (`png_bytes`), so
-the bytes are the same; the command writes the file, atomically, with the others.
+`Worker.start()` launches `python -m fuzzyrules_cli.figure_worker`; `fuzzy simulate` calls it after its first
+control tick, so the child never competes with the command's start-up. The child imports matplotlib and the
+figure code (about half a second, the largest part of drawing the figure) while the loop runs;
+`Worker.send(result, scenario)` then hands it the run and a `Sketch` of the scenario (pickled, on its stdin)
+and `Worker.png()` reads the PNG back (on its stdout). The child draws with the same `trajectory_figure` and
+`savefig` call as the command in-process (`png_bytes`), so the bytes are the same; the command writes the file,
+atomically, with the others.
 
 The child never outlives the command: it is in a session of its own, so a Ctrl-C reaches only the command,
 which kills it (`close`); a command that dies closes the pipe, and the child, reading end-of-file, exits.
-A child that fails makes `png()` raise `FigureFailed` with the child's last line of error.
-FUZZYRULES_FIGURE_PROCESS=0 draws in-process instead (so does a machine where no process can be started).
+A child that fails makes `png()` raise `FigureFailed` with the child's last line of error. Without a child
+(never started, FUZZYRULES_FIGURE_PROCESS=0, or none could be started) `png()` draws in-process.
 """
 
 from __future__ import annotations
@@ -60,13 +61,36 @@ def png_bytes(result, scenario, index: int = 0) -> bytes:
 
 
 class Worker:
-    """A started figure process: `send` the run once, then `png()`; `close()` always."""
+    """The figure of one run: `start()` (any number of times), `send` the run, `png()`; `close()` always."""
 
-    def __init__(self, process: subprocess.Popen, errors) -> None:
-        self.process, self.errors = process, errors
+    def __init__(self) -> None:
+        self.process: subprocess.Popen | None = None
+        self.errors = None
+        self.tried = False
+        self.run: tuple | None = None
+
+    def start(self) -> bool:
+        """Start the child, once (True then); nothing when FUZZYRULES_FIGURE_PROCESS=0 or no process can start."""
+        if self.tried:
+            return False
+        self.tried = True
+        if os.environ.get(VARIABLE) == "0":
+            return False
+        self.errors = tempfile.TemporaryFile()
+        try:
+            self.process = subprocess.Popen([sys.executable, "-m", "fuzzyrules_cli.figure_worker"],
+                                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.errors,
+                                            start_new_session=True)
+        except OSError:
+            self.errors.close()
+            self.errors = None
+        return self.process is not None
 
     def send(self, result, scenario, index: int = 0) -> None:
-        """Hand the run to the child (it starts drawing at once)."""
+        """Hand the run to the child (it starts drawing at once), or keep it for `png()` without one."""
+        self.run = (result, scenario, index)
+        if self.process is None:
+            return
         data = pickle.dumps((result, Sketch(scenario), index), protocol=pickle.HIGHEST_PROTOCOL)
         try:
             self.process.stdin.write(_HEADER.pack(len(data)) + data)
@@ -75,11 +99,14 @@ class Worker:
             pass
 
     def png(self) -> bytes:
-        """The PNG's bytes, once the child has drawn them (it then exits, unwaited: `close` reaps it)."""
+        """The PNG's bytes of the run sent: the child's, once drawn (it then exits, unwaited: `close` reaps
+        it), or drawn here when there is no child."""
+        if self.process is None:
+            return png_bytes(*self.run)
         head = self.process.stdout.read(_HEADER.size)
         size = _HEADER.unpack(head)[0] if len(head) == _HEADER.size else -1
         data = self.process.stdout.read(size) if size > 0 else b""
-        if size > 0 and len(data) == size:  # whole: the child's exit is not waited for here (`close` reaps it)
+        if size > 0 and len(data) == size:
             return data
         code = self.process.wait()
         self.errors.seek(0)
@@ -89,6 +116,8 @@ class Worker:
 
     def close(self) -> None:
         """Stop the child if it still runs (an interrupted or failed command), and release its pipes."""
+        if self.process is None:
+            return
         if self.process.poll() is None:
             self.process.kill()
         self.process.wait()
@@ -97,20 +126,6 @@ class Worker:
                 stream.close()
             except OSError:
                 pass
-
-
-def start() -> Worker | None:
-    """A figure process importing its modules, or None (FUZZYRULES_FIGURE_PROCESS=0, or none could start)."""
-    if os.environ.get(VARIABLE) == "0":
-        return None
-    errors = tempfile.TemporaryFile()
-    try:
-        process = subprocess.Popen([sys.executable, "-m", "fuzzyrules_cli.figure_worker"], stdin=subprocess.PIPE,
-                                   stdout=subprocess.PIPE, stderr=errors, start_new_session=True)
-    except OSError:
-        errors.close()
-        return None
-    return Worker(process, errors)
 
 
 def main() -> int:

@@ -152,15 +152,13 @@ def register(app: typer.Typer) -> None:
         """
         from fuzzyrules_cli import figure_worker
 
-        # the figure's process imports matplotlib on the other core while this one starts up and runs
-        worker = figure_worker.start()
+        figure = figure_worker.Worker()
         try:
-            _simulate(scenario, kind, seed, out, gif, worker, dict(
+            _simulate(scenario, kind, seed, out, gif, figure, dict(
                 fou_scale=fou_scale, sensor_noise=sensor_noise, target_noise=target_noise, wheel_slip=wheel_slip,
                 preset=preset.value))
         finally:
-            if worker is not None:
-                worker.close()
+            figure.close()
 
     @app.command("scenario")
     def scenario_command(
@@ -242,13 +240,17 @@ def register(app: typer.Typer) -> None:
 
 
 
-def _simulate(scenario: str, kind: Kind, seed: int, out: Path | None, gif: bool, worker, options: dict) -> None:
-    """`fuzzy simulate`'s work: run, render the three files (the figure in `worker` when there is one), write
-    them, print the summary."""
+def _simulate(scenario: str, kind: Kind, seed: int, out: Path | None, gif: bool, figure, options: dict) -> None:
+    """`fuzzy simulate`'s work: run, render the three files (the figure by `figure`, a `figure_worker.Worker`),
+    write them, print the summary."""
     import json
 
     from fuzzyrules.sim.loop import Options, simulate
-    from fuzzyrules_cli import figure_worker
+
+    def progress(t: float, bar, task) -> None:
+        if figure.start():  # after the first tick: the figure's process uses the other core while the loop runs
+            ready("figure process")
+        bar.update(task, completed=t)
 
     console = _console()
     try:
@@ -257,11 +259,10 @@ def _simulate(scenario: str, kind: Kind, seed: int, out: Path | None, gif: bool,
             task = bar.add_task("run", total=s.control.t_max)
             ready("running")
             result = simulate([s], [seed], Options(kind=kind.value, **options),
-                              progress=lambda t, _: bar.update(task, completed=t))
+                              progress=lambda t, _: progress(t, bar, task))
     except FuzzyRulesError as e:
         _fail(console, e)
-    if worker is not None:
-        worker.send(result, s, 0)  # it draws while the CSV and the JSON are rendered here
+    figure.send(result, s, 0)  # it draws while the CSV and the JSON are rendered here
     from fuzzyrules.sim.metrics import UNITS
 
     def units_of(m: dict) -> dict:
@@ -273,7 +274,7 @@ def _simulate(scenario: str, kind: Kind, seed: int, out: Path | None, gif: bool,
     # together with Ctrl-C held: an interruption leaves all of them or none
     files = {folder / "trajectory.csv": trajectory_csv(result),
              folder / "metrics.json": json.dumps({**metrics, "units": units_of(metrics)}, indent=2) + "\n"}
-    files[folder / "trajectory.png"] = worker.png() if worker is not None else figure_worker.png_bytes(result, s, 0)
+    files[folder / "trajectory.png"] = figure.png()
     animation = {}
     try:
         if gif:

@@ -26,8 +26,9 @@ def fig13():
 
 def test_the_child_draws_the_same_png_bytes_as_the_command_in_process(fig13):
     s, result = fig13
-    worker = figure_worker.start()
-    assert worker is not None
+    worker = figure_worker.Worker()
+    worker.start()
+    assert worker.process is not None
     try:
         worker.send(result, s, 0)
         drawn = worker.png()
@@ -39,7 +40,8 @@ def test_the_child_draws_the_same_png_bytes_as_the_command_in_process(fig13):
 
 def test_a_failing_child_is_a_figure_failure_naming_its_error(fig13):
     s, result = fig13
-    worker = figure_worker.start()
+    worker = figure_worker.Worker()
+    worker.start()
     try:
         worker.send(result, s, 5)  # no robot 5: the child raises IndexError
         with pytest.raises(figure_worker.FigureFailed, match=r"exit 1\): IndexError: robot index 5 out of range"):
@@ -49,15 +51,22 @@ def test_a_failing_child_is_a_figure_failure_naming_its_error(fig13):
 
 
 def test_a_child_that_gets_nothing_ends_by_itself():
-    worker = figure_worker.start()
+    worker = figure_worker.Worker()
+    worker.start()
     worker.process.stdin.close()  # the command ended before the run (an error in the scenario, say)
     assert worker.process.wait(timeout=HANG) == 0
     worker.close()
 
 
-def test_figure_process_0_draws_in_process(monkeypatch):
+def test_without_a_child_the_figure_is_drawn_in_process(monkeypatch, fig13):
+    s, result = fig13
     monkeypatch.setenv(figure_worker.VARIABLE, "0")
-    assert figure_worker.start() is None
+    worker = figure_worker.Worker()
+    worker.start()
+    assert worker.process is None
+    worker.send(result, s, 0)
+    assert worker.png() == figure_worker.png_bytes(result, s, 0)
+    worker.close()
 
 
 def test_simulate_fails_cleanly_when_the_figure_process_fails(run_main, monkeypatch, tmp_path):  # noqa: F811
@@ -88,7 +97,7 @@ def test_ctrl_c_during_the_run_exits_130_writes_nothing_and_leaves_no_figure_pro
     mark = f"fuzzy-figure-test-{uuid.uuid4()}"
     out = tmp_path / "run"
     result = interrupt(["simulate", str(ROOT / "scenarios" / "fig14_circle_obstacles.toml"), "--out", str(out)],
-                       "running", cwd=tmp_path, env={**ENV, "FIGURE_TEST_MARK": mark})
+                       "figure process", cwd=tmp_path, env={**ENV, "FIGURE_TEST_MARK": mark})
     assert result.returncode == 130, result.stderr
     assert result.stderr == "fuzzy: interrupted\n"
     assert files_in(out) == []
