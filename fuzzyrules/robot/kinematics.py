@@ -139,10 +139,20 @@ def step_exact(pose: ArrayLike, v_r: ArrayLike, v_l: ArrayLike, dt: float, L: fl
     Returns:
         (N, 3) new poses [mm, mm, rad], heading in (-pi, pi].
     """
-    pose = np.asarray(pose, dtype=float)
+    return advance(pose, *arc(v_r, v_l, dt, L))
+
+
+def arc(v_r: ArrayLike, v_l: ArrayLike, dt: float, L: float) -> tuple[np.ndarray, np.ndarray]:
+    """The pose-independent part of `step_exact`: ``(chord, theta) = (v dt s, w dt)``, the same for every step
+    of a period with the same wheel speeds (the simulator computes it once a period)."""
     v, w = wheel_to_unicycle(v_r, v_l, L)
     theta = w * dt
-    chord = v * dt * np.sinc(theta / (2.0 * np.pi))  # np.sinc(x) = sin(pi x) / (pi x)
+    return v * dt * np.sinc(theta / (2.0 * np.pi)), theta  # np.sinc(x) = sin(pi x) / (pi x)
+
+
+def advance(pose: ArrayLike, chord: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """`step_exact` from its `arc`: ``x' = x + chord cos(alpha + theta/2)``, ... (the same operations)."""
+    pose = np.asarray(pose, dtype=float)
     mid = pose[..., 2] + 0.5 * theta
     return np.stack(
         [pose[..., 0] + chord * np.cos(mid), pose[..., 1] + chord * np.sin(mid), wrap(pose[..., 2] + theta)],

@@ -17,7 +17,7 @@ import numpy as np
 import fuzzyrules
 from fuzzyrules.control import approach, sliding_mode
 from fuzzyrules.errors import CompileError, error
-from fuzzyrules.robot.kinematics import saturate_wheels, step_exact, unicycle_to_wheels, wrap
+from fuzzyrules.robot.kinematics import advance, arc, saturate_wheels, unicycle_to_wheels, wrap
 from fuzzyrules.robot.sensors import SensorModel, read
 from fuzzyrules.robot.world import Worlds, clearance
 from fuzzyrules.sim import escape, noise, robust
@@ -240,8 +240,9 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             break
         phase = ((mode == TRACK) | (mode == APPROACH)).astype(int)  # np.isin's bits, a tenth of its calls
         speed = np.abs(v_r + v_l) / 2
+        chord, theta = arc(v_r, v_l, c.dt, body.wheel_base)  # step_exact's part that the period's steps share
         for step in range(substeps):
-            pose = np.where(moving[:, None], step_exact(pose, v_r, v_l, c.dt, body.wheel_base), pose)
+            pose = np.where(moving[:, None], advance(pose, chord, theta), pose)
             path[everyone, phase] += np.where(moving, speed * c.dt, 0.0)  # one index per robot: np.add.at's sums
             gap = clearance(worlds, pose[:, :2]) - body.radius
             min_clearance = np.minimum(min_clearance, np.where(moving, gap, np.inf))

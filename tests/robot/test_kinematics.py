@@ -143,3 +143,18 @@ def test_batch_equals_row_by_row():
     for i in range(20):
         r_i, l_i = saturate_wheels(v_r[i : i + 1], v_l[i : i + 1], 100.0)
         np.testing.assert_array_equal(step_exact(pose[i : i + 1], r_i, l_i, 0.05, L), batch[i : i + 1])
+
+
+def test_arc_once_then_advance_is_step_exact_bit_for_bit():
+    # the simulator computes the arc once a period and advances every step with it
+    from fuzzyrules.robot.kinematics import advance, arc
+
+    rng = np.random.default_rng(3)
+    pose = rng.normal(size=(50, 3)) * [100.0, 100.0, 3.0]
+    v_r, v_l = rng.normal(size=50) * 60, rng.normal(size=50) * 60
+    v_l[:10] = v_r[:10]  # straight: theta = 0
+    chord, theta = arc(v_r, v_l, 0.01, 53.0)
+    stepped = advanced = pose
+    for _ in range(5):
+        stepped, advanced = step_exact(stepped, v_r, v_l, 0.01, 53.0), advance(advanced, chord, theta)
+        assert stepped.tobytes() == advanced.tobytes()
