@@ -239,7 +239,6 @@ def register(app: typer.Typer) -> None:
             _fail(console, FuzzyRulesError([error(f"cannot write {out}: {e.strerror or e}")]))
 
 
-
 def _simulate(scenario: str, kind: Kind, seed: int, out: Path | None, gif: bool, figure, options: dict) -> None:
     """`fuzzy simulate`'s work: run, render the three files (the figure by `figure`, a `figure_worker.Worker`),
     write them, print the summary."""

@@ -109,7 +109,8 @@ def test_the_child_imports_the_figure_code_without_numba_or_the_scenario_model()
     import subprocess
     import sys
 
-    code = ("import json, sys, pickle, fuzzyrules.plot.trajectory, fuzzyrules_cli.figure_worker, fuzzyrules.sim.result\n"
+    code = ("import json, sys, pickle, fuzzyrules.plot.trajectory, fuzzyrules_cli.figure_worker\n"
+            "import fuzzyrules.sim.result\n"
             "print(json.dumps(sorted(sys.modules)))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=HANG)
     modules = set(json.loads(done.stdout))

@@ -88,5 +88,6 @@ def test_one_robot_path_gives_the_batch_paths_bits():
             batch = draw(seeds, stream, step, 8)
             for i in range(0, len(seeds), 7):
                 assert draw(seeds[i:i + 1], stream, step, 8).tobytes() == batch[i:i + 1].tobytes()
-    assert noise._mix_int(0) == int(noise._mix(np.array([0], dtype=np.uint64))[0]) == 0xE220A8397B1DCDAF  # splitmix64(0)
+    # splitmix64's published first output for state 0
+    assert noise._mix_int(0) == int(noise._mix(np.array([0], dtype=np.uint64))[0]) == 0xE220A8397B1DCDAF
     assert uniform(np.array([5]), 1, 2, 0).shape == (1, 0)
