@@ -17,7 +17,7 @@ import numpy as np
 import fuzzyrules
 from fuzzyrules.control import approach, sliding_mode
 from fuzzyrules.errors import CompileError, error
-from fuzzyrules.robot.kinematics import saturate_wheels, step_exact, unicycle_to_wheels, wrap
+from fuzzyrules.robot.kinematics import advance, arc, saturate_wheels, unicycle_to_wheels, wrap
 from fuzzyrules.robot.sensors import SensorModel, read
 from fuzzyrules.robot.world import Worlds, clearance
 from fuzzyrules.sim import escape, noise, robust
@@ -177,6 +177,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
     ticks = int(np.ceil(c.t_max / c.period))
     log = _Log(ticks + 1, n)
     path = np.zeros((n, 2))  # reactive, deliberative [mm]
+    everyone = np.arange(n)
     min_clearance = clearance(worlds, pose[:, :2]) - body.radius  # the start pose counts too
     finished_at = np.full(n, np.nan)
 
@@ -237,11 +238,12 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
         log.record(k, t, pose, (v_r, v_l), mode, ref, estimate, running)
         if k == ticks or not moving.any():
             break
-        phase = np.isin(mode, (TRACK, APPROACH)).astype(int)
+        phase = ((mode == TRACK) | (mode == APPROACH)).astype(int)  # np.isin's bits, a tenth of its calls
         speed = np.abs(v_r + v_l) / 2
+        chord, theta = arc(v_r, v_l, c.dt, body.wheel_base)  # step_exact's part that the period's steps share
         for step in range(substeps):
-            pose = np.where(moving[:, None], step_exact(pose, v_r, v_l, c.dt, body.wheel_base), pose)
-            np.add.at(path, (np.arange(n), phase), np.where(moving, speed * c.dt, 0.0))
+            pose = np.where(moving[:, None], advance(pose, chord, theta), pose)
+            path[everyone, phase] += np.where(moving, speed * c.dt, 0.0)  # one index per robot: np.add.at's sums
             gap = clearance(worlds, pose[:, :2]) - body.radius
             min_clearance = np.minimum(min_clearance, np.where(moving, gap, np.inf))
             hit = moving & (gap < 0)
@@ -301,10 +303,12 @@ def _command(mode, pose, ref, finals, fuzzy_wheels, smc, goto, wheel_base):
     smc_r, smc_l = unicycle_to_wheels(v, w, wheel_base)
     v, w = approach.control(pose, finals, goto)
     app_r, app_l = unicycle_to_wheels(v, w, wheel_base)
-    v_r = np.select([mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH],
-                    [fuzzy_wheels[:, 0], fuzzy_wheels[:, 2], smc_r, app_r], 0.0)
-    v_l = np.select([mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH],
-                    [fuzzy_wheels[:, 1], fuzzy_wheels[:, 3], smc_l, app_l], 0.0)
+    # one mode per robot, so these nested wheres are np.select's choice (at a third of its cost on small batches)
+    attract, avoid, track, near = mode == ATTRACT, mode == AVOID, mode == TRACK, mode == APPROACH
+    v_r = np.where(attract, fuzzy_wheels[:, 0], np.where(avoid, fuzzy_wheels[:, 2],
+                                                         np.where(track, smc_r, np.where(near, app_r, 0.0))))
+    v_l = np.where(attract, fuzzy_wheels[:, 1], np.where(avoid, fuzzy_wheels[:, 3],
+                                                         np.where(track, smc_l, np.where(near, app_l, 0.0))))
     return v_r, v_l
 
 
