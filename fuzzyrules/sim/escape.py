@@ -97,22 +97,11 @@ class State:
                    tries=np.zeros(n))
 
 
-def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: np.ndarray) -> np.ndarray:
-    """(N,) [mm]: how far the body may translate along body angle `angle` (N,), by `robust.free_distance`'s
-    rule on the points the cones of all eight sensors saw, rotated by -angle."""
-    origin, direction = robust._cone(model)
-    p = origin[None, :, None, :] + estimate[:, :, None, None] * direction[None]  # (N, 8, K, 2)
-    c, s = np.cos(angle)[:, None, None], np.sin(angle)[:, None, None]
-    px, py = c * p[..., 0] + s * p[..., 1], -s * p[..., 0] + c * p[..., 1]
-    seen = (estimate < model.d_max - 1e-9)[:, :, None]
-    reach = (radius + robust.MARGIN)[None, :, None]
-    inside = (np.abs(py) < reach) & (px > 0) & seen
-    gap = px - np.sqrt(np.maximum(reach * reach - py * py, 0.0)) - robust.STOP[None, :, None]
-    return np.where(inside, gap, np.inf).min(axis=(1, 2))
+free_along = robust.free_along  # the governor's rule along any body angle
 
 
 def select(state: State, mode, running, t: float, pose, distance, bearing, estimate, model: SensorModel,
-           radius: float, params: Params) -> np.ndarray:
+           radius: float, params: Params, ahead, stopped, capture: float) -> np.ndarray:
     """The mode after the escape's enter / leave / give-up rules (module docstring); updates `state`."""
     reactive = running & np.isin(mode, (ATTRACT, AVOID))
     following = running & (mode == FOLLOW)
@@ -133,7 +122,9 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     # between two obstacles with the front free (a passage) creeping on is the way: no escape there
     passage = ((estimate[:, :2].min(axis=1) < PASSAGE) & (estimate[:, 4:6].min(axis=1) < PASSAGE)
                & (estimate[:, 2:4].min(axis=1) >= params.clearance + FRONT))
-    enter = reactive & params.enabled & (t - state.since >= params.stall) & seen & ~passage
+    # a moving target within the capture distance is about to be tracked: not a trap to escape from
+    enter = (reactive & params.enabled & (t - state.since >= params.stall) & seen & ~passage
+             & ((distance >= capture) | stopped))
     first = -np.where(bearing >= 0, 1.0, -1.0)  # go round on the target's side: the boundary on the other
     again = state.flip | (state.best >= state.last_hit - params.leave_margin)
     side = np.where(again & np.isfinite(state.last_hit), -state.side, first)
@@ -151,14 +142,21 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     longest = params.max_follow * 2.0 ** state.tries
     give_up = following & ~leave & ((length >= longest) | lost)
     state.tries = np.where(give_up & ~lost, state.tries + 1, state.tries)
-    out_now = leave | give_up
+    # a stopped target within the capture distance with the way to it free: approach it, obstacle beside or not
+    # (the governor bounds the arc's chord, so the turns on the way sweep nothing unseen; and not where tracking
+    # would hand back to avoidance at once: `_select_robust`'s `blocked`)
+    blocked = (ahead < robust.D_BLOCK) & (distance > ahead + robust.D_BLOCK)
+    clear = (running & params.enabled & np.isin(mode, (ATTRACT, AVOID, FOLLOW)) & stopped & (distance < capture)
+             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance) & ~blocked)
+    out_now = leave | give_up | (clear & following)
     state.last_hit = np.where(out_now, state.hit, state.last_hit)
     state.flip = np.where(give_up, True, state.flip)
     state.gain = np.where(out_now, 0.0, state.gain)
     state.best = np.where(out_now, distance, state.best)
     state.since = np.where(out_now, t, state.since)
     new = np.where(enter, FOLLOW, mode)
-    return np.where(out_now, ATTRACT, new)
+    new = np.where(out_now, ATTRACT, new)
+    return np.where(clear, APPROACH, new)
 
 
 def command(mode, v_r, v_l, state: State, estimate, ahead, params: Params, radius: float, wheel_base: float):

@@ -211,7 +211,7 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             mode = _select_robust(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance,
                                   ref.stopped, near, c, ahead, t - avoid_since)
             mode = escape.select(stuck, mode, running, t, pose, distance, bearing, estimate, model, body.radius,
-                                 escaping)
+                                 escaping, ahead, ref.stopped, c.d_track)
             avoid_since = np.where((mode == AVOID) & (before != AVOID), t, avoid_since)
         else:
             mode = _select(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance, ref.stopped,
@@ -228,7 +228,8 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
             v_r, v_l = escape.command(mode, v_r, v_l, stuck, estimate, ahead, escaping, body.radius, body.wheel_base)
         v_r, v_l = saturate_wheels(v_r, v_l, body.wheel_max)
         if hardened:
-            v_r, v_l = robust.govern(v_r, v_l, ahead, behind, mode == AVOID, c.period, body.wheel_base)
+            v_r, v_l = robust.govern(v_r, v_l, ahead, behind, mode == AVOID, c.period, body.wheel_base,
+                                     lambda angle: robust.free_along(estimate, model, body.radius, angle))
         if slip > 0:
             factor = 1 + slip * noise.normal(seeds, WHEEL_SLIP, k, 2)
             v_r, v_l = v_r * factor[:, 0], v_l * factor[:, 1]

@@ -17,6 +17,12 @@
 
       -min(GAIN B / Tc, V_BACK) <= v <= GAIN F / Tc       (v = 0 when a bound is negative).
 
+  A command that also turns (w != 0) moves the body along an arc, not along the heading: over one period
+  the heading turns by D = w Tc and the body's displacement is the chord at D / 2 from the heading, the arc
+  bulging at most s |D| / 8 beside it (s its length). So F is also taken along the chord (the same rule with
+  the seen points rotated by -D / 2: `free_along`) and B along the chord reversed, at pi + D / 2; the bulge
+  lies within the GAIN margin while |D| < 8 (1 - GAIN). Without it a turn swept the body sideways into an
+  obstacle 1-3 mm beside it that the heading's free distance ignored.
   A disc that turns in place sweeps no new area, so a blocked robot still turns. Only avoidance reverses, and
   slowly: the ring barely sees the rear quarters (120-150 degrees), and the tracking and approach laws, which
   reverse toward a target behind, tore into obstacles there; they turn in place or wait instead.
@@ -84,12 +90,34 @@ def free_distance(estimate: np.ndarray, model: SensorModel, radius: float) -> tu
     return ahead, behind
 
 
-def govern(v_r, v_l, ahead, behind, reverse, period: float, wheel_base: float):
+def free_along(estimate: np.ndarray, model: SensorModel, radius: float, angle: np.ndarray) -> np.ndarray:
+    """(N,) [mm]: how far the body may translate along body angle `angle` (N,), by `free_distance`'s rule on
+    the points the cones of all eight sensors saw, rotated by -angle."""
+    origin, direction = _cone(model)
+    p = origin[None, :, None, :] + estimate[:, :, None, None] * direction[None]  # (N, 8, K, 2)
+    c, s = np.cos(angle)[:, None, None], np.sin(angle)[:, None, None]
+    px, py = c * p[..., 0] + s * p[..., 1], -s * p[..., 0] + c * p[..., 1]
+    seen = (estimate < model.d_max - 1e-9)[:, :, None]
+    reach = (radius + MARGIN)[None, :, None]
+    inside = (np.abs(py) < reach) & (px > 0) & seen
+    gap = px - np.sqrt(np.maximum(reach * reach - py * py, 0.0)) - STOP[None, :, None]
+    return np.where(inside, gap, np.inf).min(axis=(1, 2))
+
+
+def govern(v_r, v_l, ahead, behind, reverse, period: float, wheel_base: float, along=None):
     """Wheel speeds with the forward / backward speed bounded by the free distances, turn rate kept.
 
     `reverse` (N,) bool: the robots allowed to back up (at most `V_BACK`); the others turn in place instead.
+    `along(angle)`, when given, is the free translation along body angle `angle` (N,) (`free_along` on this
+    tick's readings): the bounds then also hold along the chord of the arc a turning command drives.
     """
     v, w = (v_r + v_l) / 2, (v_r - v_l) / wheel_base
+    if along is not None:
+        half = w * period / 2
+        turning = half != 0
+        if turning.any():
+            ahead = np.where(turning, np.minimum(ahead, along(half)), ahead)
+            behind = np.where(turning & reverse & (v < 0), np.minimum(behind, along(np.pi + half)), behind)
     top = np.maximum(GAIN * ahead / period, 0.0)
     bottom = -np.where(reverse, np.clip(GAIN * behind / period, 0.0, V_BACK), 0.0)
     v = np.clip(v, bottom, top)
