@@ -6,7 +6,8 @@ it senses only (the measured target, the IR ring, its clock; never the planner's
 * **Enter** `follow` from attraction or avoidance when the robot has not moved `progress` mm toward the
   measured target (the sum over ticks of its odometric displacement along the target's direction, which a
   target moving away does not hide) for `stall` s while a front or side sensor sees something, unless it is
-  in a passage (both sides nearer than PASSAGE, the front free: creeping on is the way). The episode
+  in a passage (both sides nearer than PASSAGE, the front free: creeping on is the way) and has moved
+  CREEP mm within the last `stall` s (else it is wedged there: the governor stops it). The episode
   remembers d_hit, the smallest measured distance d to the target since the last reset, and the side s of
   the boundary: +1 keeps it on the left (sensors 0, 1), -1 on the right (5, 4); the robot goes round on the
   target's side (s = -sign(bearing)). The side
@@ -14,9 +15,9 @@ it senses only (the measured target, the IR ring, its clock; never the planner's
 * **Follow** the boundary at the clearance c: with the wall distance w = min(d_side, d_diag - DIAG) (a
   diagonal cone reads a parallel wall about DIAG mm farther than the side cone),
 
-      v = speed,  w_turn = s clip(K (w - c), -W_AWAY, speed / (R + c))
+      v = speed,  w_turn = s clip(K (w - c), -W_AWAY, speed / (R + ROUND c))
 
-  (toward the boundary at most on the circle of radius R + c round a corner it has lost), and turn away in
+  (toward the boundary at most on the circle of radius R + ROUND c round a corner it has lost), and turn away in
   place (v = 0, w_turn = -s W_AWAY) when the front cones read less than c + FRONT or the governor's free
   distance ahead is below AHEAD. The safety governor bounds every command as in the other modes; `follow`
   never reverses.
@@ -46,11 +47,14 @@ from fuzzyrules.sim.scenario import Escape
 DIAG = 9.0  # mm: a diagonal (45 deg) cone reads a wall parallel to the heading this much farther than the side one
 FRONT = 10.0  # mm: the front cones closer than clearance + FRONT: turn away in place
 FREE = 20.0  # mm: beyond the clearance, the free translation toward the target that lets the robot leave
+ROUND = 0.5  # a lost boundary is rounded on a circle of radius R + ROUND c: with R + c (55 mm) the body could not
+# turn into a wall's gap of 80-95 mm (its far side came within the governor's reach and the follower passed it)
 K = 0.05  # rad/s per mm of wall-distance error
 W_AWAY = 2.0  # rad/s: the fastest turn away from the boundary
 AHEAD = 5.0  # mm: the governor's free distance ahead below which the follower turns away in place (else it
 # would stand still: the governor stops a translation that a side or diagonal cone sees blocked)
 PASSAGE = 40.0  # mm: both sides nearer than this with the front free is a passage: the robot creeps on
+CREEP = 5.0  # mm: a robot in a passage that has not moved this far within `stall` s is wedged, not creeping
 LOST = 1.5  # s: an episode whose front and side sensors saw nothing this long has lost its boundary: it ends
 
 
@@ -87,6 +91,8 @@ class State:
     flip: np.ndarray  # the next episode follows the other side
     seen_at: np.ndarray  # last time a front or side sensor saw something [s]
     tries: np.ndarray  # episodes that gave up so far
+    anchor: np.ndarray  # (N, 2) where the robot was when it last moved CREEP mm [mm]
+    moved_at: np.ndarray  # when it last moved CREEP mm from the anchor [s]
 
     @classmethod
     def start(cls, n: int) -> State:
@@ -94,7 +100,7 @@ class State:
         return cls(gain=np.zeros(n), prev=np.full((n, 2), np.nan), since=np.zeros(n), best=inf.copy(),
                    side=np.ones(n), began=np.zeros(n),
                    hit=inf.copy(), last_hit=inf.copy(), flip=np.zeros(n, dtype=bool), seen_at=np.zeros(n),
-                   tries=np.zeros(n))
+                   tries=np.zeros(n), anchor=np.full((n, 2), np.nan), moved_at=np.zeros(n))
 
 
 free_along = robust.free_along  # the governor's rule along any body angle
@@ -119,9 +125,13 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     state.best = np.where(deliberative, distance, state.best)
 
     seen = estimate[:, :6].min(axis=1) < model.d_max - 1e-9
-    # between two obstacles with the front free (a passage) creeping on is the way: no escape there
+    # between two obstacles with the front free (a passage) creeping on is the way: no escape there, as long
+    # as the robot does creep (it moved CREEP mm within the last `stall` s; else it is wedged in, and waits)
+    crept = ~(np.hypot(*(pose[:, :2] - state.anchor).T) < CREEP)  # nan (first tick) counts as moved
+    state.anchor = np.where(crept[:, None], pose[:, :2], state.anchor)
+    state.moved_at = np.where(crept, t, state.moved_at)
     passage = ((estimate[:, :2].min(axis=1) < PASSAGE) & (estimate[:, 4:6].min(axis=1) < PASSAGE)
-               & (estimate[:, 2:4].min(axis=1) >= params.clearance + FRONT))
+               & (estimate[:, 2:4].min(axis=1) >= params.clearance + FRONT) & (t - state.moved_at < params.stall))
     # a moving target within the capture distance is about to be tracked: not a trap to escape from
     enter = (reactive & params.enabled & (t - state.since >= params.stall) & seen & ~passage
              & ((distance >= capture) | stopped))
@@ -170,7 +180,7 @@ def command(mode, v_r, v_l, state: State, estimate, ahead, params: Params, radiu
     d_diag = estimate[rows, np.where(s > 0, 1, 4)]
     wall = np.minimum(d_side, d_diag - DIAG)
     c = params.clearance
-    turn = s * np.clip(K * (wall - c), -W_AWAY, params.speed / (radius + c))
+    turn = s * np.clip(K * (wall - c), -W_AWAY, params.speed / (radius + ROUND * c))
     blocked = (estimate[:, 2:4].min(axis=1) < c + FRONT) | (ahead < AHEAD)
     v = np.where(blocked, 0.0, params.speed)
     turn = np.where(blocked, -s * W_AWAY, turn)

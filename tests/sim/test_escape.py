@@ -59,7 +59,8 @@ def test_the_follower_keeps_its_boundary_at_the_clearance(side):
     v, w = _command(side, **{f"d{j}": near})
     assert v == params.speed and w * side == pytest.approx(-escape.K * 8.0)  # too near: turns away
     v, w = _command(side)
-    assert w * side == pytest.approx(params.speed / (35.0 + params.clearance))  # lost: rounds the corner
+    # lost: rounds the corner on the circle of radius R + c / 2 (45 mm: it turns into a 80 mm gap)
+    assert w * side == pytest.approx(params.speed / (35.0 + params.clearance / 2))
     v, w = _command(side, d2=params.clearance, d3=FAR)
     assert v == 0.0 and w * side == -escape.W_AWAY  # blocked ahead: turns away in place
 
