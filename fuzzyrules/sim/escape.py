@@ -135,7 +135,12 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     # a moving target within the capture distance is about to be tracked: not a trap to escape from
     enter = (reactive & params.enabled & (t - state.since >= params.stall) & seen & ~passage
              & ((distance >= capture) | stopped))
-    first = -np.where(bearing >= 0, 1.0, -1.0)  # go round on the target's side: the boundary on the other
+    # go round on the target's side (the boundary on the other) when the obstacle is ahead; an obstacle seen
+    # beside the robot, nearer than anything ahead, is kept on its side (else the follower turned toward an
+    # empty side, circled and lost it)
+    left, right, front = estimate[:, :2].min(axis=1), estimate[:, 4:6].min(axis=1), estimate[:, 2:4].min(axis=1)
+    first = np.where(front <= np.minimum(left, right), -np.where(bearing >= 0, 1.0, -1.0),
+                     np.where(left < right, 1.0, -1.0))
     again = state.flip | (state.best >= state.last_hit - params.leave_margin)
     side = np.where(again & np.isfinite(state.last_hit), -state.side, first)
     state.side = np.where(enter, side, state.side)

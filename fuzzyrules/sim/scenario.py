@@ -266,7 +266,7 @@ class Escape(_Section):
     stall: Positive = 5.0  # s without moving `progress` toward the measured target (reactive modes): follow
     progress: Positive = 15.0  # mm
     clearance: Annotated[float, Number, Field(gt=0, lt=60, allow_inf_nan=False)] = 20.0  # mm kept to the boundary
-    speed: Positive = 40.0  # mm/s
+    speed: Positive = 50.0  # mm/s
     leave_margin: NonNegative = 10.0  # mm: leave once this much closer than the best distance before following
     min_follow: NonNegative = 2.0  # s: shortest episode
     max_follow: Positive = 6.0  # s: longest first episode, doubled after each one that gave up
