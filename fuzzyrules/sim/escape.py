@@ -55,6 +55,7 @@ AHEAD = 5.0  # mm: the governor's free distance ahead below which the follower t
 # would stand still: the governor stops a translation that a side or diagonal cone sees blocked)
 PASSAGE = 40.0  # mm: both sides nearer than this with the front free is a passage: the robot creeps on
 CREEP = 5.0  # mm: a robot in a passage that has not moved this far within `stall` s is wedged, not creeping
+NEAR, HUG = 10.0, 1.0  # mm, s: a robot that read an obstacle nearer than NEAR within HUG s is not sent to approach
 LOST = 1.5  # s: an episode whose front and side sensors saw nothing this long has lost its boundary: it ends
 
 
@@ -93,6 +94,7 @@ class State:
     tries: np.ndarray  # episodes that gave up so far
     anchor: np.ndarray  # (N, 2) where the robot was when it last moved CREEP mm [mm]
     moved_at: np.ndarray  # when it last moved CREEP mm from the anchor [s]
+    near_at: np.ndarray  # when a front or side sensor last read below NEAR [s]
 
     @classmethod
     def start(cls, n: int) -> State:
@@ -100,7 +102,8 @@ class State:
         return cls(gain=np.zeros(n), prev=np.full((n, 2), np.nan), since=np.zeros(n), best=inf.copy(),
                    side=np.ones(n), began=np.zeros(n),
                    hit=inf.copy(), last_hit=inf.copy(), flip=np.zeros(n, dtype=bool), seen_at=np.zeros(n),
-                   tries=np.zeros(n), anchor=np.full((n, 2), np.nan), moved_at=np.zeros(n))
+                   tries=np.zeros(n), anchor=np.full((n, 2), np.nan), moved_at=np.zeros(n),
+                   near_at=np.full(n, -np.inf))
 
 
 free_along = robust.free_along  # the governor's rule along any body angle
@@ -161,8 +164,12 @@ def select(state: State, mode, running, t: float, pose, distance, bearing, estim
     # (the governor bounds the arc's chord, so the turns on the way sweep nothing unseen; and not where tracking
     # would hand back to avoidance at once: `_select_robust`'s `blocked`)
     blocked = (ahead < robust.D_BLOCK) & (distance > ahead + robust.D_BLOCK)
+    # nor while hugging an obstacle (a front or side sensor read below NEAR within the last HUG s): the
+    # approach law then turns and creeps beside it, and a corner between the cones' rays reads several mm
+    # too far (start_close-1055 touched a box corner read at 5-15 mm, 0.4-0.7 mm away)
+    state.near_at = np.where(estimate[:, :6].min(axis=1) < NEAR, t, state.near_at)
     clear = (running & params.enabled & np.isin(mode, (ATTRACT, AVOID, FOLLOW)) & stopped & (distance < capture)
-             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance) & ~blocked)
+             & (np.abs(bearing) <= np.pi / 2) & (toward >= distance) & ~blocked & (t - state.near_at >= HUG))
     out_now = leave | give_up | (clear & following)
     state.last_hit = np.where(out_now, state.hit, state.last_hit)
     state.flip = np.where(give_up, True, state.flip)

@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from fuzzyrules.robot.sensors import SensorModel
+from fuzzyrules.robot.world import Worlds, clearance
 from fuzzyrules.sim import escape, robust
 from fuzzyrules.sim.families import layout
 from fuzzyrules.sim.loop import Options, simulate
+from fuzzyrules.sim.planner import plan
 from fuzzyrules.sim.result import APPROACH, FOLLOW, TRACK
 from fuzzyrules.sim.scenario import Escape, ScenarioError, loads_scenario
 
@@ -143,3 +145,84 @@ def test_no_chatter_between_follow_and_the_reactive_modes(runs):
             assert len(episodes) <= result.t[-1] / stall + 1
             counts.append(len(episodes))
         assert max(counts) >= 2  # the bound was put to the test
+
+
+def _bay(width: float = 110.0, back: float = 10.0):
+    """A bay (hand-made): two 100 mm walls `width` apart and a back wall across them; the target drives in
+    and parks `back` mm (body clearance) from the back wall, 20 mm from the sides: within d_on of three walls."""
+    lo, hi = 200.0 - width / 2 - 10.0, 200.0 + width / 2 + 10.0
+    goal = 400.0 - 35.0 - back
+    return loads_scenario(f'''name = "bay"
+[robot]
+start = [0.0, 200.0]
+heading = 0.0
+[target]
+kind = "line"
+start = [{goal - 60.0}, 200.0]
+end = [{goal}, 200.0]
+speed = 20.0
+[world]
+arena = [-100.0, -100.0, 600.0, 600.0]
+rectangles = [[350.0, {lo}, 100.0, 20.0], [350.0, {hi}, 100.0, 20.0], [410.0, 200.0, 20.0, {width + 40.0}]]
+''', "bay.toml"), (goal, 200.0)
+
+
+@pytest.mark.parametrize("kind", ["t1", "it2"])
+def test_a_target_parked_in_a_bay_is_approached_and_captured(kind):
+    """The reactive stack only avoids near the bay (obstacles within d_on all round the parked target) and times
+    out; the escape's approach rule (a stopped target within the capture distance, the way to it free) drives
+    in. Before that rule the escape's boundary follower timed out here too (T1 and IT2)."""
+    s, goal = _bay()
+    world = s.build_world()
+    assert plan(world, s.robot.start, goal, 35.0).feasible
+    gap = float(clearance(Worlds.of(world, 1), np.array([[goal]]))[0][0]) - 35.0
+    assert gap == pytest.approx(10.0)  # the parked target's body clearance: the back wall
+    off = s.model_copy(update={"escape": Escape(enabled=False)})
+    result = simulate([off, s], [0, 0], Options(kind=kind))
+    without, m = result.metrics
+    assert without["outcome"] == "timeout" and not without["collision"]
+    assert m["outcome"] == "done" and m["min_clearance"] > 0, m
+    assert APPROACH in result.mode[:, 1]
+    end = result.pose[-1, 1, :2]
+    assert np.hypot(*(end - np.array(goal))) < s.control.epsilon
+
+
+def test_the_governor_bounds_a_turning_command_along_its_chord():
+    """A command turning at w drives an arc whose chord lies at w Tc / 2 from the heading: the governor asks
+    `along` for the free translation there (and at pi + w Tc / 2 reversing) and bounds the speed by it."""
+    asked = []
+
+    def along(angle):
+        asked.append(np.array(angle))
+        return np.where(np.abs(angle) > 1e-12, 2.0, np.inf)  # 2 mm free along any chord but the heading's
+
+    period, base = 0.05, 53.0
+    v_r, v_l = robust.govern(np.array([60.0, 40.0]), np.array([40.0, 40.0]), np.array([100.0, 100.0]),
+                             np.array([100.0, 100.0]), np.array([False, False]), period, base, along)
+    w = 20.0 / base  # robot 0 turns: v 50, w = (60 - 40) / 53
+    np.testing.assert_allclose(asked[0], [w * period / 2, 0.0])
+    v0 = (v_r[0] + v_l[0]) / 2
+    assert v0 == pytest.approx(robust.GAIN * 2.0 / period) and (v_r[0] - v_l[0]) / base == pytest.approx(w)
+    assert v_r[1] == v_l[1] == 40.0  # straight: the heading's free distance (100 mm) allows it
+    asked.clear()
+    tight = lambda angle: asked.append(np.array(angle)) or np.full(len(angle), 1.0)  # noqa: E731 (1 mm free)
+    v_r, v_l = robust.govern(np.array([-10.0]), np.array([-20.0]), np.array([100.0]), np.array([100.0]),
+                             np.array([True]), period, base, tight)
+    np.testing.assert_allclose(asked[-1], [np.pi + 10.0 / base * period / 2])  # reversing: the chord behind
+    assert (v_r[0] + v_l[0]) / 2 == pytest.approx(-robust.GAIN * 1.0 / period)  # -15 bounded to -10 mm/s
+
+
+def test_a_robot_wedged_between_discs_does_not_stand_still():
+    """clutter_30 seed 15, T1: the robot wedged between discs with its front free read as a passage, where
+    the escape does not start, and stood still in avoidance for 54 s (wheels 0, 0). A passage now needs the
+    robot to creep (CREEP mm within `stall` s); wedged, it escapes."""
+    lay = layout("clutter_30", 15)
+    result = simulate([lay.scenario], [lay.seed], Options(kind="t1"))
+    still = (np.abs(result.wheels[:, 0]).sum(axis=1) < 1e-9) & result.active[:, 0]
+    longest, run = 0, 0
+    for s in still:
+        run = run + 1 if s else 0
+        longest = max(longest, run)
+    period = lay.scenario.control.period
+    assert longest * period <= Escape().stall + 1.0, longest * period
+    assert FOLLOW in result.mode[:, 0] and not result.metrics[0]["collision"]
