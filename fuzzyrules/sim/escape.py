@@ -7,11 +7,13 @@ it senses only (the measured target, the IR ring, its clock; never the planner's
   measured target (the sum over ticks of its odometric displacement along the target's direction, which a
   target moving away does not hide) for `stall` s while a front or side sensor sees something, unless it is
   in a passage (both sides nearer than PASSAGE, the front free: creeping on is the way) and has moved
-  CREEP mm within the last `stall` s (else it is wedged there: the governor stops it). The episode
-  remembers d_hit, the smallest measured distance d to the target since the last reset, and the side s of
-  the boundary: +1 keeps it on the left (sensors 0, 1), -1 on the right (5, 4); the robot goes round on the
-  target's side (s = -sign(bearing)). The side
-  alternates when the previous episode gave up or this one starts no closer than the previous one did.
+  CREEP mm within the last `stall` s (else it is wedged there: the governor stops it), or within the
+  capture distance of a moving target (tracking is about to take over). The episode remembers d_hit, the
+  smallest measured distance d to the target since the last reset, and the side s of the boundary: +1
+  keeps it on the left (sensors 0, 1), -1 on the right (5, 4): an obstacle seen beside the robot, nearer
+  than anything ahead, stays on its side; else the robot goes round on the target's side
+  (s = -sign(bearing)). The side alternates when the previous episode gave up or this one starts no
+  closer than the previous one did.
 * **Follow** the boundary at the clearance c: with the wall distance w = min(d_side, d_diag - DIAG) (a
   diagonal cone reads a parallel wall about DIAG mm farther than the side cone),
 
@@ -27,6 +29,11 @@ it senses only (the measured target, the IR ring, its clock; never the planner's
 * **Give up** (back to attraction, the next episode on the other side) after max_follow 2^k s, k the
   episodes that ran out of time so far (short escapes first: in clutter a long one wanders off; a U-trap needs a long
   one), or when no front or side sensor has seen anything for LOST s (the boundary is lost).
+
+* **Approach** a stopped target within the capture distance, within 90 degrees of the heading, when the
+  free translation toward it covers the distance (from attraction, avoidance or `follow`, an obstacle
+  beside it or not: the governor bounds the arc's chord), unless a front or side sensor read below NEAR
+  within the last HUG s (hugging an obstacle) or tracking would hand back to avoidance at once.
 
 Between an episode's end and the next one lie at least `stall` s: the mode cannot chatter. The parameters
 are the scenario's `[escape]` section.
