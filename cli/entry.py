@@ -5,7 +5,7 @@ import os
 import signal
 import sys
 
-GC_THRESHOLD = (50_000, 20, 20)
+GC_THRESHOLD = (100_000, 20, 20)
 """The cyclic collector's thresholds for a `fuzzy` process (Python's default: 700, 10, 10); see `main`."""
 
 
@@ -20,11 +20,12 @@ def main() -> None:
     # Nothing here multiplies large matrices: the engine runs its own threads (FUZZYRULES_THREADS), so BLAS
     # threads could only oversubscribe the cores. A value the user set is kept.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    # Start-up allocates some 10^5 objects that live as long as the process (modules, pydantic's classes and
-    # validators, the parser's tables) and creates almost no garbage cycles. At Python's default threshold
-    # the collector runs hundreds of times meanwhile, each pass walking the survivors again: about 35 ms
-    # of `fuzzy check`'s start-up (10-15 %). A young generation of 50,000 objects (mypy does the same) keeps
-    # collecting cycles in long runs at a few MB of memory at most.
+    # Start-up allocates under 10^5 container objects that live as long as the process (modules, pydantic's
+    # classes and validators, the parser's tables) and almost no garbage cycles. At Python's default
+    # threshold the collector ran 122 times meanwhile (`fuzzy check`: about 100 ms, a fifth of it); with a
+    # young generation of 100,000 objects it does not run at all. In a long run it still collects every
+    # 100,000 allocations: the same work per object (each young object is walked once), cycles held a
+    # little longer (mypy keeps 200,000).
     gc.set_threshold(*GC_THRESHOLD)
     # pydantic looks for plugins in every installed distribution's entry points when it builds its first
     # validator (some ms). Plugins observe an application's own models; the CLI's models are internal.
