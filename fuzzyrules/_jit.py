@@ -29,7 +29,7 @@ ENABLED = numba is not None
 
 _PACKAGE = Path(__file__).resolve().parent
 JITTED_MODULES = ("compile/bank.py", "compile/kernel.py", "typereduce/block.py", "robot/kernels.py",
-                  "compile/numpy_exp.py", "compile/scalar.py")
+                  "compile/numpy_exp.py", "compile/scalar.py", "compile/fused.py")
 """The modules with jitted functions (relative to the package), whose sources key the cache."""
 
 

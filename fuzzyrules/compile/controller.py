@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzyrules import _jit
-from fuzzyrules.compile import kernel, parallel, scalar
+from fuzzyrules.compile import fused, kernel, parallel, scalar
 from fuzzyrules.compile.antecedent import Antecedents
 from fuzzyrules.compile.bank import MembershipBank
 from fuzzyrules.model.footprint import consequent_interval, footprint_problem, interval_pair, nominal
@@ -155,6 +155,7 @@ class ControllerEvaluator:
         self.error_on_no_fire = controller.no_fire.kind == "error"
         self._general = None
         self._point_entry = None  # the compiled one-point path, built by the first `point` call (scalar.py)
+        self._packed: np.ndarray | None | bool = False  # fused.pack's program; None without one; False: not yet
         self.point_unsupported: str | None = None
         self.threads: int | None = None
         """Threads for large centre-of-sets batches; None: `parallel.threads()` (FUZZYRULES_THREADS, else the cores)."""
@@ -430,7 +431,12 @@ class ControllerEvaluator:
                                zip(*(self._reduce_centroid(plan, w_lo, w_hi) for plan in self._plans)))
         else:  # chunks keep the membership rows in cache; every point is computed the same way
             y, fired = np.empty((2, len(self._plans), n)), np.empty((len(self._plans), n), dtype=bool)
-            if n <= COS_CHUNK:
+            table = self._program()
+            if table is not None:  # a chunk in one GIL-free call (fused.py); chunks on `threads` threads
+                xs = np.ascontiguousarray(xs)
+                parallel.run_chunks(n, COS_CHUNK, lambda part: fused.cos_chunk(table, xs, part.start, part.stop,
+                                                                               y[0], y[1], fired), self.threads)
+            elif n <= COS_CHUNK:
                 self._cos(self._memberships(xs), y, fired)
             else:  # the chunks on `threads` threads (parallel.py): the same chunks, the same bits, whatever the count
                 parallel.run_chunks(n, COS_CHUNK, lambda part: self._cos(self._memberships(np.ascontiguousarray(
@@ -442,6 +448,13 @@ class ControllerEvaluator:
                 if not fired[o].all():
                     y_l[o], y_r[o] = self._no_fire(plan, y_l[o], y_r[o], fired[o], values)
         return xs, shape, y_l, y_r
+
+    def _program(self) -> np.ndarray | None:
+        """The packed program of the fused batch kernel and the compiled point (`fused.pack`), None when
+        `fused.supported` says this controller has none; built on first use."""
+        if self._packed is False:
+            self._packed = fused.pack(self) if fused.supported(self) is None else None
+        return self._packed
 
     def _no_fire(self, plan: OutputPlan, y_l, y_r, fired, values):
         if plan.default is None:

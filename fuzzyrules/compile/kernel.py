@@ -228,22 +228,30 @@ def cos_from_literals(rows, conj_lo, conj_hi, t_norm, weights, weighted, interva
     ``conj_hi[r]``; the padding row is all ones. `items` is `item_of(item_start, rule_start, rule_index, R)`.
     """
     n = rows.shape[1]
-    size = max(1, min(BLOCK, n))  # one point needs no block-sized scratch
-    buffers = _buffers(item_start, size)
+    buffers = _buffers(item_start, max(1, min(BLOCK, n)))  # one point needs no block-sized scratch
+    for start in range(0, n, BLOCK):
+        cos_block(rows, start, min(BLOCK, n - start), start, conj_lo, conj_hi, t_norm, weights, weighted,
+                  interval_type, method, item_start, rule_start, rule_index, c_lo, c_hi, perm, items, buffers, y_l,
+                  y_r, fired)
+
+
+@jit
+def cos_block(rows, start, nb, out, conj_lo, conj_hi, t_norm, weights, weighted, interval_type, method,
+              item_start, rule_start, rule_index, c_lo, c_hi, perm, items, buffers, y_l, y_r, fired):
+    """One block of `cos_from_literals`: the columns ``start:start + nb`` of `rows` (nb <= the buffers'
+    size), their outputs written to the columns ``out:out + nb``."""
     f_lo, f_hi, t = buffers[0], buffers[1], buffers[7]
     n_items = item_start[-1]
-    for start in range(0, n, BLOCK):
-        nb = min(BLOCK, n - start)
-        _fire_all(rows, conj_lo, t_norm, weights, weighted, start, nb, items, n_items, t, f_lo)
-        if interval_type:
-            _fire_all(rows, conj_hi, t_norm, weights, weighted, start, nb, items, n_items, t, f_hi)
-        for o in range(item_start.shape[0] - 1):
-            a, b = item_start[o], item_start[o + 1]
-            if a == b:
-                _no_items(o, start, nb, y_l, y_r, fired)
-                continue
-            _reduce_output(o, f_lo[a:b], f_hi[a:b], interval_type, method, a, b, c_lo, c_hi, perm, start, nb,
-                           buffers, y_l, y_r, fired)
+    _fire_all(rows, conj_lo, t_norm, weights, weighted, start, nb, items, n_items, t, f_lo)
+    if interval_type:
+        _fire_all(rows, conj_hi, t_norm, weights, weighted, start, nb, items, n_items, t, f_hi)
+    for o in range(item_start.shape[0] - 1):
+        a, b = item_start[o], item_start[o + 1]
+        if a == b:
+            _no_items(o, out, nb, y_l, y_r, fired)
+            continue
+        _reduce_output(o, f_lo[a:b], f_hi[a:b], interval_type, method, a, b, c_lo, c_hi, perm, out, nb,
+                       buffers, y_l, y_r, fired)
 
 
 @jit

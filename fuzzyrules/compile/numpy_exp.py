@@ -74,10 +74,15 @@ if LOOP is not None:
 
         `call` is scratch (5,) int64: the loop's argument pointers, its length and its two strides.
         """
+        exp_flat(x.ctypes.data, start, stop, call)
+
+    @jit
+    def exp_flat(data, start, stop, call):
+        """The float64 values ``start:stop`` at address `data` (contiguous) = their exp, by numpy's loop."""
         n = stop - start
         if n <= 0:
             return
-        address = x.ctypes.data + 8 * start
+        address = data + 8 * start
         call[0] = address  # input
         call[1] = address  # output, in place (elementwise: numpy's own np.exp(a, out=a))
         call[2] = n

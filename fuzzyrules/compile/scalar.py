@@ -1,30 +1,33 @@
-"""One point in one compiled call: `ControllerEvaluator.point(*values)`, compiled per controller.
+"""One point in one compiled call: `ControllerEvaluator.point(*values)`.
 
-The batch path pays for dicts, input checks, numpy allocations and several Python layers around a few
-microseconds of arithmetic. Here a controller's tables (membership parameters, literal rows, consequent
-items, centroids, defaults) are captured once in a jitted closure that takes the inputs as a tuple of floats
-and returns the outputs as a tuple of floats: memberships (the bank's own compiled pass, then numpy's own exp
-loop on the gaussian exponents, see `numpy_exp`), rule firing and the reduction. The operations are the batch
-path's, in its order, so the numbers are the same bits:
+The batch path pays for dicts, input checks, numpy allocations and several Python layers around a few tens of
+nanoseconds of arithmetic. Here one generic kernel (compiled once for every controller, cached on disk) reads
+the controller's packed program (``fused.pack``: one array, the cheapest argument to pass) and takes the
+inputs as a tuple of floats; a thin entry per output count returns the outputs as a tuple of floats. One
+allocation a call (its scratch). The operations are the batch path's, in its order, so the numbers are the
+same bits:
 
+    memberships: `fused.memberships` on one column (the bank's pass, numpy's exp loop, the heights)
     T1:  y = sum_i F_i c_i / sum_i F_i   (items summed in order, as `kernel._reduce_output`)
-    IT2: y = (y_l + y_r) / 2             (`kernel.cos_from_literals` itself, on one point)
+    IT2: y = (y_l + y_r) / 2             KM: `typereduce.block`'s search written for one point (`_km`);
+                                         EKM, EIASC, exhaustive: `interval_block` itself on one column
 
-The closure is cached on disk (numba keys it by the captured tables). What the compiled path does not
-cover (`unsupported` says which) and the points it hands back (a NaN input, a value outside a universe with
-``clamp=False``, no rule firing without a default) go through the batch path: same numbers, same errors.
+What the compiled path does not cover (`fused.supported` says why) and the points it hands back (a NaN input,
+a value outside a universe with ``clamp=False``, no rule firing without a default) go through the batch path:
+same numbers, same errors.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from fuzzyrules import _jit
 from fuzzyrules._jit import jit
-from fuzzyrules.compile import numpy_exp
-from fuzzyrules.compile.bank import _fill
-from fuzzyrules.compile.kernel import cos_from_literals
+from fuzzyrules.compile import fused, numpy_exp
+from fuzzyrules.compile.fused import (AB, C_HI, C_LO, CONJ_HI, CONJ_LO, DC, DEFAULTS, G_HEIGHT, G_INPUTS, G_MEAN,
+                                      G_Q, G_ROWS, HAS_DEFAULT, HEIGHT, HI, ITEM_START, ITEMS, LEFT, LIN_INPUTS,
+                                      LIN_ROWS, LO, PERM, RIGHT, WEIGHTS, A, D, floats, ints)
 from fuzzyrules.errors import EvaluationError, error
+from fuzzyrules.typereduce.block import _exact_count, interval_block, workspace
 
 
 class PointFallback(Exception):
@@ -33,139 +36,245 @@ class PointFallback(Exception):
 
 def unsupported(evaluator) -> str | None:
     """Why `evaluator` has no compiled one-point path, or None when it has one."""
-    if not _jit.ENABLED:
-        return "the JIT is off"
-    if evaluator._general is not None:
-        return "it uses fuzzylite features beyond the fast path (general evaluator)"
-    if evaluator.defuzzifier != "cos":
-        return f"defuzzify {evaluator.defuzzifier} (sampled sets)"
-    if not evaluator._fused:
-        return "rules with or / not, or a t-norm other than min and product"
-    if evaluator._hedged:
-        return "hedged propositions"
-    if evaluator._bank._generic:
-        return "membership curves other than triangles, trapezoids and gaussians"
-    if not evaluator.inputs or not evaluator.outputs:
-        return "no inputs or no outputs"
-    if not numpy_exp.available():
-        return "numpy's exp loop cannot be called from compiled code here"
-    return None
+    return fused.supported(evaluator)
 
 
-def build(evaluator):
-    """The compiled entry point of `evaluator`: a callable taking the inputs as a tuple of floats and
-    returning the outputs as a tuple of floats (or raising `PointFallback`)."""
-    from numba import types
+@jit
+def _km(c, lo, hi, order, w, k):
+    """KM's endpoint search of `typereduce.block.left_switch` (method 0) for one point: item i is row
+    ``order[i]`` of the (M, 1) firing `lo`, `hi`; returns the last mean, the switch count in k[0]. The
+    block's steps for a block of one column, operation for operation (`_exact_count` is the block's own)."""
+    m = c.shape[0]
+    k_min = 1
+    for i in range(m - 1, -1, -1):
+        if hi[order[i], 0] > 0:
+            k_min = i + 1
+    k_max = max(m - 1, k_min)
+    mid = 0.5 * (lo[order[0], 0] + hi[order[0], 0])
+    num = mid * c[0]
+    den = mid
+    for i in range(1, m):
+        mid = 0.5 * (lo[order[i], 0] + hi[order[i], 0])
+        num += mid * c[i]
+        den += mid
+    y = num / den
+    k[0] = -1
+    top = abs(c[0])
+    for i in range(1, m):
+        top = max(top, abs(c[i]))
+    tol = 8.0 * (m + 1) * 2.220446049250313e-16 * top
+    for _ in range(m + 2):
+        kn, near = 0, 0
+        for i in range(m):
+            kn += c[i] <= y
+            near += (c[i] >= y - tol) & (c[i] < y + tol)
+        if near > 0:  # some c within rounding of y (rare)
+            kn = _exact_count(c, lo, hi, order, 0, k, w)
+        kn = min(max(kn, k_min), k_max)
+        if kn == k[0]:
+            break
+        k[0] = kn
+        wi = hi[order[0], 0] if kn > 0 else lo[order[0], 0]
+        num = wi * c[0]
+        den = wi
+        for i in range(1, m):
+            wi = hi[order[i], 0] if i < kn else lo[order[i], 0]
+            num += wi * c[i]
+            den += wi
+        y = num / den
+    return y
 
-    bank = evaluator._bank
-    g = bank._gauss
-    g_start, g_stop = (g.rows.start, g.rows.stop) if g is not None else (0, 0)
-    g_scaled = g is not None and g.height is not None
-    g_height = g.height.ravel().copy() if g_scaled else np.ones(0)
-    lo = np.array([evaluator.universes[k][0] for k in evaluator.inputs])
-    hi = np.array([evaluator.universes[k][1] for k in evaluator.inputs])
-    defaults = np.array([np.nan if p.default is None else p.default for p in evaluator._plans])
-    has_default = np.array([p.default is not None for p in evaluator._plans])
-    tables = (evaluator.clamp, lo, hi, bank.size + 1, *bank._tables, g_start, g_stop, g_scaled, g_height,
-              *evaluator._fused_args, defaults, has_default)
-    values = types.UniTuple(types.float64, len(evaluator.inputs))
-    kernel = _closure(*tables)
-    kernel.compile((values,))
-    return kernel.overloads[(values,)].entry_point  # called directly: no dispatch on the argument types
+
+@jit
+def _interval(method, c_lo, c_hi, perm, f_lo, f_hi, w, order, k):
+    """(y_l, y_r) of one output's items at one point, every item's upper firing summed > 0; f_lo, f_hi (M, 1).
+    Scratch: `w` (2 M,) float64, `order` (2 M,) and `k` (1,) int64."""
+    m = c_lo.shape[0]
+    if method != 0:  # the block reducer itself, on one column
+        y_l, y_r = np.empty(1), np.empty(1)
+        interval_block(c_lo, c_hi, perm, f_lo, f_hi, 1, method, y_l, y_r, workspace(m, 1))
+        return y_l[0], y_r[0]
+    cm, w = w[m:2 * m], w[:m]  # identity then the mirrored c_hi order in `order`; -c_hi mirrored in cm
+    for i in range(m):
+        order[i] = i
+        order[m + i] = perm[m - 1 - i]
+        cm[i] = -c_hi[m - 1 - i]
+    y_l = _km(c_lo, f_lo, f_hi, order[:m], w, k)
+    _km(cm, f_lo, f_hi, order[m:], w, k)
+    kr = m - k[0]  # switched_mean(c_hi, lo, hi, perm, m - k): the right endpoint back in ascending c_hi
+    wi = f_lo[perm[0], 0] if kr > 0 else f_hi[perm[0], 0]
+    num = wi * c_hi[0]
+    den = wi
+    for i in range(1, m):
+        wi = f_lo[perm[i], 0] if i < kr else f_hi[perm[i], 0]
+        num += wi * c_hi[i]
+        den += wi
+    return y_l, num / den
 
 
-def _memberships(values, clamp, lo, hi, n_rows, lin_rows, lin_inputs, a, ab, d, dc, left, right, height, scaled,
-                 g_rows, g_inputs, g_mean, g_q, g_start, g_stop, g_scaled, g_height):
-    """(n_rows, 1) membership rows of one point: `MembershipBank.evaluate` on one column, the inputs under
-    the batch path's universe policy (`inputs.prepare_matrix`)."""
-    n_in = lo.shape[0]
-    x = np.empty((n_in, 1))
+@jit
+def _memberships(table, ib, s, x, rows, call):
+    """s[rows:rows + n_rows] = the membership rows at the one point s[x:x + n_in]: `fused.memberships`'s
+    formulas (`bank._fill`'s, numpy's exp loop, the heights, the ones row). Tables and scratch `s` are read
+    at offsets, not through views: a view costs more than the arithmetic it serves here."""
+    seg = fused.SEG0
+    lin_rows, lin_inputs, n_lin = ib[seg + 2 * LIN_ROWS], ib[seg + 2 * LIN_INPUTS], ib[seg + 2 * LIN_ROWS + 1]
+    a, ab, d, dc = ib[seg + 2 * A], ib[seg + 2 * AB], ib[seg + 2 * D], ib[seg + 2 * DC]
+    left, right, height = ib[seg + 2 * LEFT], ib[seg + 2 * RIGHT], ib[seg + 2 * HEIGHT]
+    scaled = ib[4] != 0
+    for g in range(n_lin):
+        v = s[x + ib[lin_inputs + g]]
+        ag, abg, dg, dcg, hg = table[a + g], table[ab + g], table[d + g], table[dc + g], table[height + g]
+        step_l, step_r = ib[left + g] != 0, ib[right + g] != 0
+        if not step_l and not step_r and not scaled:
+            mu = min(min(max((v - ag) / abg, 0.0), 1.0), min(max((dg - v) / dcg, 0.0), 1.0))
+        else:
+            rise = (v >= ag) * 1.0 if step_l else min(max((v - ag) / abg, 0.0), 1.0)
+            fall = (v <= dg) * 1.0 if step_r else min(max((dg - v) / dcg, 0.0), 1.0)
+            mu = min(rise, fall)
+            mu = mu * hg + 0.0 if scaled else mu
+        s[rows + ib[lin_rows + g]] = mu
+    g_rows, g_inputs, n_g = ib[seg + 2 * G_ROWS], ib[seg + 2 * G_INPUTS], ib[seg + 2 * G_ROWS + 1]
+    g_mean, g_q = ib[seg + 2 * G_MEAN], ib[seg + 2 * G_Q]
+    for g in range(n_g):
+        dx = s[x + ib[g_inputs + g]] - table[g_mean + g]
+        s[rows + ib[g_rows + g]] = -(dx * dx) / table[g_q + g]
+    g_start, g_stop = ib[5], ib[6]
+    numpy_exp.exp_flat(s.ctypes.data + 8 * rows, g_start, g_stop, call)
+    if ib[7]:
+        g_height = ib[seg + 2 * G_HEIGHT]
+        for g in range(g_stop - g_start):
+            s[rows + g_start + g] = s[rows + g_start + g] * table[g_height + g] + 0.0
+    s[rows + ib[2] - 1] = 1.0
+
+
+@jit
+def _fire(table, ib, s, rows, f_lo, f_hi):
+    """s[f_lo:f_lo + n_items] = each item's rules' lower firing summed in rule order (IT2: at f_hi, the
+    upper firing): `kernel._fire_all_small` on one point, at offsets as `_memberships`."""
+    seg = fused.SEG0
+    n_rules, width, cols, t_norm = ib[12], ib[13], ib[15], ib[8]
+    conj_lo, conj_hi = ib[seg + 2 * CONJ_LO], ib[seg + 2 * CONJ_HI]
+    items, weights = ib[seg + 2 * ITEMS], ib[seg + 2 * WEIGHTS]
+    weighted, interval = ib[9] != 0, ib[10] != 0
+    for i in range(ib[14]):
+        s[f_lo + i] = 0.0
+        s[f_hi + i] = 0.0
+    if not interval and not weighted and width == 2:  # T1 rules of two conjuncts: the same steps, fewer tests
+        for r in range(n_rules):
+            t = s[rows + ib[conj_lo + 2 * r]]
+            v = s[rows + ib[conj_lo + 2 * r + 1]]
+            t = t * v if t_norm == 1 else min(t, v)
+            for o in range(cols):
+                i = ib[items + r * cols + o]
+                if i >= 0:
+                    s[f_lo + i] += t
+        return
+    for r in range(n_rules):
+        at = r * width
+        t = s[rows + ib[conj_lo + at]]
+        u = s[rows + ib[conj_hi + at]]
+        for k in range(1, width):
+            v = s[rows + ib[conj_lo + at + k]]
+            t = t * v if t_norm == 1 else min(t, v)
+            if interval:
+                v = s[rows + ib[conj_hi + at + k]]
+                u = u * v if t_norm == 1 else min(u, v)
+        if weighted:
+            t = t * table[weights + r]
+            u = u * table[weights + r]
+        for o in range(cols):
+            i = ib[items + r * cols + o]
+            if i >= 0:
+                s[f_lo + i] += t
+                if interval:
+                    s[f_hi + i] += u
+
+
+@jit
+def point_values(values, table):
+    """The outputs (n_out,) of one point `values` (a tuple of floats) of the program `table`; raises
+    `PointFallback` for what the batch path must take (and explain). Tables are read at their offsets, not
+    through views (a view costs more than the arithmetic it serves here)."""
+    ib = table.view(np.int64)
+    seg = fused.SEG0
+    n_in, n_out, n_rows, n_items = ib[0], ib[1], ib[2], ib[14]
+    m_all = max(1, n_items)
+    # scratch: [0:5] the exp loop's call and [5] KM's switch count (int64), [8:8 + 2 m] the items' order
+    # (int64), then x, rows, f_lo, f_hi, w (2 m), y
+    x = 8 + 2 * m_all
+    rows = x + n_in
+    f_lo = rows + n_rows
+    f_hi = f_lo + m_all
+    w = f_hi + m_all
+    y = w + 2 * m_all
+    s = np.empty(y + n_out)
+    iv = s.view(np.int64)
+    lo, hi = ib[seg + 2 * LO], ib[seg + 2 * HI]
     for v in range(n_in):
         value = values[v]
         if value != value:
             raise PointFallback()
-        if value < lo[v] or value > hi[v]:
-            if not clamp:
+        if value < table[lo + v] or value > table[hi + v]:
+            if not ib[3]:
                 raise PointFallback()
-            value = min(max(value, lo[v]), hi[v])
-        x[v, 0] = value
-    rows = np.empty((n_rows, 1))
-    _fill(x, rows, lin_rows, lin_inputs, a, ab, d, dc, left, right, height, scaled, g_rows, g_inputs, g_mean, g_q)
-    numpy_exp.exp_inplace(rows, g_start, g_stop, np.empty(5, np.int64))
-    if g_scaled:
-        for j in range(g_stop - g_start):
-            rows[g_start + j, 0] = rows[g_start + j, 0] * g_height[j] + 0.0
-    rows[n_rows - 1, 0] = 1.0
-    return rows
+            value = min(max(value, table[lo + v]), table[hi + v])
+        s[x + v] = value
+    _memberships(table, ib, s, x, rows, iv)
+    interval = ib[10] != 0
+    _fire(table, ib, s, rows, f_lo, f_hi)
+    upper = f_hi if interval else f_lo
+    item_start, c_lo = ib[seg + 2 * ITEM_START], ib[seg + 2 * C_LO]
+    defaults, has_default = ib[seg + 2 * DEFAULTS], ib[seg + 2 * HAS_DEFAULT]
+    for o in range(n_out):
+        first, end = ib[item_start + o], ib[item_start + o + 1]
+        total = -1.0
+        if end > first:  # the totals and means of kernel._reduce_output, item by item
+            total = s[upper + first]
+            for i in range(first + 1, end):
+                total += s[upper + i]
+        if total > 0:
+            if interval:
+                m = end - first
+                y_l, y_r = _interval(ib[11], floats(table, C_LO)[first:end], floats(table, C_HI)[first:end],
+                                     ints(table, PERM)[first:end], s[f_lo + first:f_lo + end].reshape((m, 1)),
+                                     s[f_hi + first:f_hi + end].reshape((m, 1)), s[w:w + 2 * m], iv[8:8 + 2 * m],
+                                     iv[5:6])
+                s[y + o] = 0.5 * (y_l + y_r)
+            else:
+                num = s[f_lo + first] * table[c_lo + first]
+                for i in range(first + 1, end):
+                    num += s[f_lo + i] * table[c_lo + i]
+                s[y + o] = num / total
+        elif ib[has_default + o]:
+            d = table[defaults + o]
+            s[y + o] = 0.5 * (d + d) if interval else d
+        else:
+            raise PointFallback()
+    return s[y:y + n_out]
 
 
-_memberships_jit = jit(_memberships)
-
-
-def _closure(clamp, lo, hi, n_rows, lin_rows, lin_inputs, a, ab, d, dc, left, right, height, scaled, g_rows,
-                g_inputs, g_mean, g_q, g_start, g_stop, g_scaled, g_height, conj_lo, conj_hi, t_norm, weights,
-                weighted, interval, method, item_start, rule_start, rule_index, c_lo, c_hi, perm, items, defaults,
-                has_default):
-    """The jitted point of one controller: every argument is a constant of its compiled code (which lets LLVM
-    fold the sizes and branches of the reducers: a generic kernel taking the tables is 3-4x slower here)."""
+def _entry(n_in: int, n_out: int):
+    """The compiled entry `(values, table) -> tuple of n_out floats` for `n_in` inputs (one per arity)."""
+    from numba import types
     from numba.np.unsafe.ndarray import to_fixed_tuple
 
-    n_out, width = defaults.shape[0], conj_lo.shape[1]
-
     @jit
-    def point(values):
-        rows = _memberships_jit(values, clamp, lo, hi, n_rows, lin_rows, lin_inputs, a, ab, d, dc, left, right,
-                                height, scaled, g_rows, g_inputs, g_mean, g_q, g_start, g_stop, g_scaled, g_height)
-        y = np.empty(n_out)
-        if interval:  # IT2: the batch kernel itself on one point
-            y_l, y_r = np.empty((n_out, 1)), np.empty((n_out, 1))
-            fired = np.empty((n_out, 1), np.bool_)
-            cos_from_literals(rows, conj_lo, conj_hi, t_norm, weights, weighted, interval, method, item_start,
-                              rule_start, rule_index, c_lo, c_hi, perm, items, y_l, y_r, fired)
-            for o in range(n_out):
-                if fired[o, 0]:
-                    y[o] = 0.5 * (y_l[o, 0] + y_r[o, 0])
-                elif has_default[o]:
-                    y[o] = 0.5 * (defaults[o] + defaults[o])
-                else:
-                    raise PointFallback()
-            return to_fixed_tuple(y, n_out)
-        # T1: kernel._fire_all_small, then the weighted average of kernel._reduce_output
-        f = np.zeros(max(1, item_start[n_out]))
-        for r in range(conj_lo.shape[0]):
-            t = rows[conj_lo[r, 0], 0]
-            for k in range(1, width):
-                u = rows[conj_lo[r, k], 0]
-                t = t * u if t_norm == 1 else min(t, u)
-            if weighted:
-                t = t * weights[r]
-            for o in range(n_out):
-                i = items[r, o]
-                if i >= 0:
-                    f[i] += t
-        for o in range(n_out):
-            first, end = item_start[o], item_start[o + 1]
-            total, num = -1.0, 0.0
-            if end > first:
-                total = f[first]
-                num = f[first] * c_lo[first]
-                for i in range(first + 1, end):
-                    total += f[i]
-                    num += f[i] * c_lo[i]
-            if total > 0:
-                y[o] = num / total
-            elif has_default[o]:
-                y[o] = defaults[o]
-            else:
-                raise PointFallback()
-        return to_fixed_tuple(y, n_out)
+    def entry(values, table):
+        return to_fixed_tuple(point_values(values, table), n_out)
 
-    return point
+    signature = (types.UniTuple(types.float64, n_in), types.float64[::1])
+    entry.compile(signature)
+    return entry.overloads[signature].entry_point  # called directly: no dispatch on the argument types
+
+
+_ENTRIES: dict[tuple[int, int], object] = {}
 
 
 def evaluate_point(entry, inputs, names: tuple[str, ...], outputs: tuple[str, ...]) -> dict | None:
-    """`evaluate` of one point given as plain numbers through the compiled entry point, or None (the batch
-    path then takes it: arrays, missing or unknown names, a point the compiled path hands back)."""
+    """`evaluate` of one point given as plain numbers through the compiled entry point (a callable of the
+    values' tuple), or None (the batch path then takes it: arrays, missing or unknown names, a point the
+    compiled path hands back)."""
     if type(inputs) is not dict or len(inputs) != len(names):
         return None
     values = []
@@ -182,7 +291,8 @@ def evaluate_point(entry, inputs, names: tuple[str, ...], outputs: tuple[str, ..
 
 
 def point_function(evaluator):
-    """(point, entry, why): `evaluator.point`, the compiled entry point (None without one) and why not."""
+    """(point, entry, why): `evaluator.point`, the compiled entry of the values' tuple (None without one) and
+    why not."""
     names, outputs = evaluator.inputs, evaluator.outputs
 
     def slow(values):
@@ -198,12 +308,15 @@ def point_function(evaluator):
             return slow(values)
 
         return point, None, why
-    entry = build(evaluator)
+    arity = (len(names), len(outputs))
+    if arity not in _ENTRIES:
+        _ENTRIES[arity] = _entry(*arity)
+    compiled, table = _ENTRIES[arity], evaluator._program()
 
     def point(*values):
         try:
-            return entry(values)
+            return compiled(values, table)
         except (PointFallback, TypeError, ValueError):  # a point to explain, or not a tuple of numbers
             return slow(values)
 
-    return point, entry, None
+    return point, lambda values: compiled(values, table), None
