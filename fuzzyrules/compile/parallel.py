@@ -1,9 +1,10 @@
 """Batches on every core: a batch's chunks run on a pool of threads, the GIL released in the compiled loops.
 
-A centre-of-sets batch is cut into fixed chunks (`controller.COS_CHUNK` points); each chunk's memberships
-(numba `nogil` loops and numpy's exp, which releases the GIL) and reduction (`kernel.cos_from_literals`,
-`nogil`) are independent of the others and write their own slice of the outputs. The chunks are the same
-whatever the number of threads, so the results are the same bits with 1, 2 or 16 threads.
+A centre-of-sets batch is cut into fixed chunks (`controller.COS_CHUNK` points); each chunk runs in one
+`nogil` compiled call (`fused.cos_chunk`: memberships, numpy's exp loop, firing, reduction; without a packed
+program, the bank's pass, numpy's exp and `kernel.cos_from_literals`), independent of the others, writing its
+own slice of the outputs. Every point is computed by the same operations whatever chunk it falls in, so the
+results are the same bits with 1, 2 or 16 threads.
 
 The thread count: `FUZZYRULES_THREADS` (default: the cores this process may use), or `set_threads(n)`.
 """
@@ -62,13 +63,34 @@ def _executor(size: int) -> ThreadPoolExecutor:
 
 def run_chunks(n: int, chunk: int, work: Callable[[slice], None], count: int | None = None) -> None:
     """Call `work(slice)` on each chunk ``[s, s + chunk)`` of ``range(n)``, on `count` (default `threads()`)
-    threads; one thread runs them in order. Exceptions are raised in the caller, the first chunk's first."""
+    threads, the caller's among them: each takes the next chunk not yet taken, so a thread that waits for a
+    core leaves its share to the others (never slower than the caller alone but for the hand-offs). One
+    thread runs them in order. Exceptions are raised in the caller, the first chunk's first."""
     parts = [slice(s, min(s + chunk, n)) for s in range(0, n, chunk)]
     count = threads() if count is None else count
     if count <= 1 or len(parts) <= 1:
         for part in parts:
             work(part)
         return
-    pool = _executor(count)
-    for future in [pool.submit(work, part) for part in parts]:
+    taken = iter(range(len(parts)))
+    lock = threading.Lock()
+    errors: dict[int, BaseException] = {}
+
+    def drain() -> None:
+        while True:
+            with lock:
+                i = next(taken, None)
+            if i is None:
+                return
+            try:
+                work(parts[i])
+            except BaseException as e:  # noqa: BLE001  (raised in the caller below)
+                errors[i] = e
+
+    pool = _executor(count - 1)
+    helpers = [pool.submit(drain) for _ in range(min(count, len(parts)) - 1)]
+    drain()
+    for future in helpers:
         future.result()
+    if errors:
+        raise errors[min(errors)]

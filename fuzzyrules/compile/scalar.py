@@ -24,10 +24,15 @@ import numpy as np
 from fuzzyrules._jit import jit
 from fuzzyrules.compile import fused, numpy_exp
 from fuzzyrules.compile.fused import (AB, C_HI, C_LO, CONJ_HI, CONJ_LO, DC, DEFAULTS, G_HEIGHT, G_INPUTS, G_MEAN,
-                                      G_Q, G_ROWS, HAS_DEFAULT, HEIGHT, HI, ITEM_START, ITEMS, LEFT, LIN_INPUTS,
+                                      G_Q, G_ROWS, HAS_DEFAULT, RULE_INDEX, RULE_START, HEIGHT, HI, ITEM_START, ITEMS, LEFT, LIN_INPUTS,
                                       LIN_ROWS, LO, PERM, RIGHT, WEIGHTS, A, D, floats, ints)
 from fuzzyrules.errors import EvaluationError, error
 from fuzzyrules.typereduce.block import _exact_count, interval_block, workspace
+
+
+U = np.uint64
+"""Indexing with `U(i)`, i >= 0, spares numba's test for a negative index: in the firing loops it was a third
+of their instructions (elsewhere it did not pay, measured)."""
 
 
 class PointFallback(Exception):
@@ -47,14 +52,14 @@ def _km(c, lo, hi, order, w, k):
     m = c.shape[0]
     k_min = 1
     for i in range(m - 1, -1, -1):
-        if hi[order[i], 0] > 0:
+        if hi[U(order[i]), 0] > 0:
             k_min = i + 1
     k_max = max(m - 1, k_min)
-    mid = 0.5 * (lo[order[0], 0] + hi[order[0], 0])
+    mid = 0.5 * (lo[U(order[0]), 0] + hi[U(order[0]), 0])
     num = mid * c[0]
     den = mid
     for i in range(1, m):
-        mid = 0.5 * (lo[order[i], 0] + hi[order[i], 0])
+        mid = 0.5 * (lo[U(order[i]), 0] + hi[U(order[i]), 0])
         num += mid * c[i]
         den += mid
     y = num / den
@@ -74,11 +79,11 @@ def _km(c, lo, hi, order, w, k):
         if kn == k[0]:
             break
         k[0] = kn
-        wi = hi[order[0], 0] if kn > 0 else lo[order[0], 0]
+        wi = hi[U(order[0]), 0] if kn > 0 else lo[U(order[0]), 0]
         num = wi * c[0]
         den = wi
         for i in range(1, m):
-            wi = hi[order[i], 0] if i < kn else lo[order[i], 0]
+            wi = hi[U(order[i]), 0] if i < kn else lo[U(order[i]), 0]
             num += wi * c[i]
             den += wi
         y = num / den
@@ -102,11 +107,11 @@ def _interval(method, c_lo, c_hi, perm, f_lo, f_hi, w, order, k):
     y_l = _km(c_lo, f_lo, f_hi, order[:m], w, k)
     _km(cm, f_lo, f_hi, order[m:], w, k)
     kr = m - k[0]  # switched_mean(c_hi, lo, hi, perm, m - k): the right endpoint back in ascending c_hi
-    wi = f_lo[perm[0], 0] if kr > 0 else f_hi[perm[0], 0]
+    wi = f_lo[U(perm[0]), 0] if kr > 0 else f_hi[U(perm[0]), 0]
     num = wi * c_hi[0]
     den = wi
     for i in range(1, m):
-        wi = f_lo[perm[i], 0] if i < kr else f_hi[perm[i], 0]
+        wi = f_lo[U(perm[i]), 0] if i < kr else f_hi[U(perm[i]), 0]
         num += wi * c_hi[i]
         den += wi
     return y_l, num / den
@@ -150,45 +155,47 @@ def _memberships(table, ib, s, x, rows, call):
 
 @jit
 def _fire(table, ib, s, rows, f_lo, f_hi):
-    """s[f_lo:f_lo + n_items] = each item's rules' lower firing summed in rule order (IT2: at f_hi, the
-    upper firing): `kernel._fire_all_small` on one point, at offsets as `_memberships`."""
+    """s[U(f_lo:f_lo + n_items)] = each item's rules' lower firing summed in rule order (IT2: at f_hi, the
+    upper firing): the sums of `kernel._fire_all` (from 0.0, its rules ascending) item by item, each in a
+    register rather than in memory (a rule that two outputs conclude fires once for each); at offsets as
+    `_memberships`."""
     seg = fused.SEG0
-    n_rules, width, cols, t_norm = ib[12], ib[13], ib[15], ib[8]
-    conj_lo, conj_hi = ib[seg + 2 * CONJ_LO], ib[seg + 2 * CONJ_HI]
-    items, weights = ib[seg + 2 * ITEMS], ib[seg + 2 * WEIGHTS]
-    weighted, interval = ib[9] != 0, ib[10] != 0
-    for i in range(ib[14]):
-        s[f_lo + i] = 0.0
-        s[f_hi + i] = 0.0
-    if not interval and not weighted and width == 2:  # T1 rules of two conjuncts: the same steps, fewer tests
-        for r in range(n_rules):
-            t = s[rows + ib[conj_lo + 2 * r]]
-            v = s[rows + ib[conj_lo + 2 * r + 1]]
-            t = t * v if t_norm == 1 else min(t, v)
-            for o in range(cols):
-                i = ib[items + r * cols + o]
-                if i >= 0:
-                    s[f_lo + i] += t
-        return
-    for r in range(n_rules):
-        at = r * width
-        t = s[rows + ib[conj_lo + at]]
-        u = s[rows + ib[conj_hi + at]]
-        for k in range(1, width):
-            v = s[rows + ib[conj_lo + at + k]]
-            t = t * v if t_norm == 1 else min(t, v)
-            if interval:
-                v = s[rows + ib[conj_hi + at + k]]
-                u = u * v if t_norm == 1 else min(u, v)
-        if weighted:
-            t = t * table[weights + r]
-            u = u * table[weights + r]
-        for o in range(cols):
-            i = ib[items + r * cols + o]
-            if i >= 0:
-                s[f_lo + i] += t
+    width, t_norm = ib[U(13)], ib[U(8)]
+    conj_lo, conj_hi, weights = ib[U(seg + 2 * CONJ_LO)], ib[U(seg + 2 * CONJ_HI)], ib[U(seg + 2 * WEIGHTS)]
+    rule_start, rule_index = ib[U(seg + 2 * RULE_START)], ib[U(seg + 2 * RULE_INDEX)]
+    weighted, interval = ib[U(9)] != 0, ib[U(10)] != 0
+    if width == 2 and not weighted and t_norm == 1:  # the usual rules: the same steps, no inner loops
+        for i in range(ib[U(14)]):
+            acc_lo, acc_hi = 0.0, 0.0
+            for q in range(ib[U(rule_start + i)], ib[U(rule_start + i + 1)]):
+                at = 2 * ib[U(rule_index + q)]
+                acc_lo += s[U(rows + ib[U(conj_lo + at)])] * s[U(rows + ib[U(conj_lo + at + 1)])]
                 if interval:
-                    s[f_hi + i] += u
+                    acc_hi += s[U(rows + ib[U(conj_hi + at)])] * s[U(rows + ib[U(conj_hi + at + 1)])]
+            s[U(f_lo + i)] = acc_lo
+            s[U(f_hi + i)] = acc_hi
+        return
+    for i in range(ib[U(14)]):
+        acc_lo, acc_hi = 0.0, 0.0
+        for q in range(ib[U(rule_start + i)], ib[U(rule_start + i + 1)]):
+            at = ib[U(rule_index + q)] * width
+            t = s[U(rows + ib[U(conj_lo + at)])]
+            for k in range(1, width):
+                v = s[U(rows + ib[U(conj_lo + at + k)])]
+                t = t * v if t_norm == 1 else min(t, v)
+            if weighted:
+                t = t * table[U(weights + ib[U(rule_index + q)])]
+            acc_lo += t
+            if interval:
+                u = s[U(rows + ib[U(conj_hi + at)])]
+                for k in range(1, width):
+                    v = s[U(rows + ib[U(conj_hi + at + k)])]
+                    u = u * v if t_norm == 1 else min(u, v)
+                if weighted:
+                    u = u * table[U(weights + ib[U(rule_index + q)])]
+                acc_hi += u
+        s[U(f_lo + i)] = acc_lo
+        s[U(f_hi + i)] = acc_hi
 
 
 @jit
