@@ -432,10 +432,15 @@ class ControllerEvaluator:
         else:  # chunks keep the membership rows in cache; every point is computed the same way
             y, fired = np.empty((2, len(self._plans), n)), np.empty((len(self._plans), n), dtype=bool)
             table = self._program()
-            if table is not None:  # a chunk in one GIL-free call (fused.py); chunks on `threads` threads
-                xs = np.ascontiguousarray(xs)
-                parallel.run_chunks(n, COS_CHUNK, lambda part: fused.cos_chunk(table, xs, part.start, part.stop,
-                                                                               y[0], y[1], fired), self.threads)
+            if table is not None:  # chunks in GIL-free calls (fused.py), shared out among `threads` threads
+                xs, count = np.ascontiguousarray(xs), parallel.threads() if self.threads is None else self.threads
+                if n <= COS_CHUNK or count <= 1:
+                    fused.cos_chunk(table, xs, 0, n, y[0], y[1], fired)
+                else:
+                    counter, chunks = np.zeros(2, dtype=np.int64), -(-n // COS_CHUNK)
+                    parallel.run_shared(lambda: fused.cos_shared(table, xs, n, COS_CHUNK, counter, y[0], y[1],
+                                                                 fired), min(count, chunks),
+                                        lambda: counter[1] >= chunks)
             elif n <= COS_CHUNK:
                 self._cos(self._memberships(xs), y, fired)
             else:  # the chunks on `threads` threads (parallel.py): the same chunks, the same bits, whatever the count

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from fuzzyrules import _jit
 from fuzzyrules._jit import jit
 from fuzzyrules.compile import numpy_exp
 from fuzzyrules.compile.bank import _fill
@@ -38,8 +39,6 @@ SEG0 = len(HEADER)  # where the segments' (offset, length) pairs start
 
 def supported(evaluator) -> str | None:
     """Why `evaluator` has no packed program (and so neither the fused batch nor the compiled point), or None."""
-    from fuzzyrules import _jit
-
     if not _jit.ENABLED:
         return "the JIT is off"
     if evaluator._general is not None:
@@ -137,6 +136,43 @@ def memberships(table, xs, rows, call):
     ones = rows[ib[2] - 1]
     for j in range(nb):
         ones[j] = 1.0
+
+
+def _fetch_add():
+    """`fetch_add(counter, value)`: atomically counter[0] += value, returning the value before (LLVM's
+    atomicrmw), so that threads can share out chunks without the GIL."""
+    from numba import types
+    from numba.core import cgutils
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def fetch_add(typingctx, counter, value):
+        def codegen(context, builder, signature, args):
+            ary = context.make_array(signature.args[0])(context, builder, args[0])
+            pointer = cgutils.get_item_pointer(context, builder, signature.args[0], ary,
+                                               [context.get_constant(types.intp, 0)])
+            return builder.atomic_rmw("add", pointer, args[1], "seq_cst")
+
+        return types.int64(counter, types.int64), codegen
+
+    return fetch_add
+
+
+fetch_add = _fetch_add() if _jit.ENABLED else None
+
+
+@jit
+def cos_shared(table, xs, n, chunk, counter, y_l, y_r, fired):
+    """`cos_chunk` on the chunks ``[c chunk, (c + 1) chunk)`` of ``range(n)``, each taken with an atomic
+    ticket from counter[0]: any number of threads run this at once, GIL released, each taking the next chunk
+    not yet taken until none is left; counter[1] counts the chunks done. `counter` is int64 (2,), zeros at
+    the start. A thread that starts after the last chunk was taken does nothing."""
+    while True:
+        c = fetch_add(counter[:1], 1)
+        if c * chunk >= n:
+            return
+        cos_chunk(table, xs, c * chunk, min(n, (c + 1) * chunk), y_l, y_r, fired)
+        fetch_add(counter[1:], 1)
 
 
 @jit

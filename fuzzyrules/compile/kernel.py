@@ -59,22 +59,23 @@ def _fire_all(rows, conj, t_norm, weights, weighted, start, nb, item_of, n_items
         _fire_all_small(rows, conj, t_norm, weights, weighted, start, nb, item_of, f)
         return
     for r in range(conj.shape[0]):
-        first = rows[conj[r, 0], start:start + nb]
         if width == 2 and not weighted and item_of.shape[1] == 2 and item_of[r, 0] >= 0 and item_of[r, 1] >= 0:
-            # the paper's shape (two-input rules, two outputs): fire and add to both items in one pass
-            second = rows[conj[r, 1], start:start + nb]
-            f0, f1 = f[item_of[r, 0]], f[item_of[r, 1]]
+            # the paper's shape (two-input rules, two outputs): fire and add to both items in one pass; indexed
+            # unsigned rather than through row views (a view per row and rule cost more than a small block)
+            a, b = np.uint64(conj[r, 0]), np.uint64(conj[r, 1])
+            i0, i1 = np.uint64(item_of[r, 0]), np.uint64(item_of[r, 1])
             if t_norm == 1:
                 for j in range(nb):
-                    v = first[j] * second[j]
-                    f0[j] += v
-                    f1[j] += v
+                    v = rows[a, np.uint64(start + j)] * rows[b, np.uint64(start + j)]
+                    f[i0, j] += v
+                    f[i1, j] += v
             else:
                 for j in range(nb):
-                    v = min(first[j], second[j])
-                    f0[j] += v
-                    f1[j] += v
+                    v = min(rows[a, np.uint64(start + j)], rows[b, np.uint64(start + j)])
+                    f[i0, j] += v
+                    f[i1, j] += v
             continue
+        first = rows[conj[r, 0], start:start + nb]
         if width == 1:
             for j in range(nb):
                 t[j] = first[j]

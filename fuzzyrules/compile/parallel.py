@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
@@ -94,3 +95,20 @@ def run_chunks(n: int, chunk: int, work: Callable[[slice], None], count: int | N
         future.result()
     if errors:
         raise errors[min(errors)]
+
+
+def run_shared(work: Callable[[], None], count: int, finished: Callable[[], bool]) -> None:
+    """Call `work()` on `count` threads at once, the caller's among them: work that shares itself out
+    (`fused.cos_shared`), until `finished()`. The caller does not wait for a helper that has not started
+    by then (on a busy machine it may wait for a core for milliseconds; started late, it finds nothing
+    left to do), so a batch is never much slower than the caller alone. Exceptions are raised in the caller."""
+    if count <= 1:
+        work()
+        return
+    helpers = [_executor(count - 1).submit(work) for _ in range(count - 1)]
+    work()
+    while not finished():  # a helper is finishing its last chunk
+        for future in helpers:
+            if future.done() and future.exception() is not None:
+                raise future.exception()
+        time.sleep(20e-6)

@@ -180,3 +180,49 @@ def test_thread_settings(monkeypatch):
     seen = []
     parallel.run_chunks(10, 3, lambda part: seen.append((part.start, part.stop)), 2)
     assert sorted(seen) == [(0, 3), (3, 6), (6, 9), (9, 10)]
+
+
+@needs_jit
+@pytest.mark.parametrize("path, name, kind, reducer", CASES + [(None, "mixed", "t1", None), (None, "mixed", "it2", None)])
+def test_fused_batch_is_the_three_call_batch_bit_for_bit(path, name, kind, reducer):
+    """The one-call chunks (fused.py), on 1, 2 and 3 threads, against the bank's pass + numpy's exp +
+    `kernel.cos_from_literals` (the batch path before them, kept for controllers without a packed program)."""
+    doc = fuzzyrules.load(path) if path is not None else fuzzyrules.loads(MIXED)
+    fused_ev = fuzzyrules.compile(doc, name, kind=kind, reducer=reducer)
+    plain = fuzzyrules.compile(doc, name, kind=kind, reducer=reducer)
+    plain._packed = None  # no program: the three-call path
+    x = _points(doc.find(name), 2 * COS_CHUNK + 999, 7)
+    if any(v.outside == "extrapolate" for v in doc.find(name).inputs):
+        x = {k: np.where(np.isinf(v), 0.5, v) for k, v in x.items()}
+    want = plain.evaluate_interval(x)
+    assert fused_ev._program() is not None
+    for n in (1, 2, 3):
+        fused_ev.threads = n
+        got = fused_ev.evaluate_interval(x)
+        for out in fused_ev.outputs:
+            assert all(np.array_equal(a, b) for a, b in zip(got[out], want[out])), (n, out)
+
+
+def test_shared_work_does_not_wait_for_a_helper_that_never_started():
+    """run_shared returns once `finished()` holds, without waiting for helpers; a helper that starts late
+    finds the work taken (here: the caller takes every ticket; the helpers are held until it has returned)."""
+    import threading
+
+    gate = threading.Event()
+    tickets = iter(range(5))
+    done: list[int] = []
+    lock = threading.Lock()
+
+    def work():
+        if threading.current_thread() is not threading.main_thread():
+            gate.wait()  # a helper that gets no core before the caller is done
+        while True:
+            with lock:
+                t = next(tickets, None)
+            if t is None:
+                return
+            done.append(t)
+
+    parallel.run_shared(work, 3, lambda: len(done) == 5)
+    assert sorted(done) == [0, 1, 2, 3, 4]
+    gate.set()
