@@ -45,8 +45,8 @@ def _cache_dir() -> str:
 CACHE_DIR = _cache_dir() if ENABLED else None
 
 
-def jit(fn):
-    """Compile `fn` in nopython mode with an on-disk cache in `CACHE_DIR`.
+def jit(fn, nogil: bool = True):
+    """Compile `fn` in nopython mode with an on-disk cache in `CACHE_DIR`, releasing the GIL (`nogil`).
 
     No fastmath (IEEE results, no FMA contraction); numpy's error model (x / 0 is inf, as in numpy, not
     an exception).
@@ -57,6 +57,6 @@ def jit(fn):
     previous = numba.config.CACHE_DIR
     numba.config.CACHE_DIR = CACHE_DIR
     try:
-        return numba.njit(cache=True, nogil=True, error_model="numpy")(fn)
+        return numba.njit(cache=True, nogil=nogil, error_model="numpy")(fn)
     finally:
         numba.config.CACHE_DIR = previous

@@ -10,7 +10,8 @@ path's operations in its order, so the bits are the same whatever the chunks, bl
 `pack(evaluator)` lays every table the kernels read into one float64 array (integers as their int64 bit
 patterns, read back through ``table.view(np.int64)``): passing one array is the cheapest way into compiled
 code, which the one-point path (``scalar.py``) needs as much as the batch. Layout: the header's scalars
-(`HEADER` names them), then (offset, length) of each segment of `SEGMENTS`, then the segments.
+(`HEADER` names them), then (offset, length) of each segment of `SEGMENTS`, then the segments, then the
+one-point path's scratch (at header "scratch"; that path holds the GIL, so one call uses it at a time).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from fuzzyrules.compile.bank import _fill
 from fuzzyrules.compile.kernel import BLOCK, _buffers, cos_block
 
 HEADER = ("n_in", "n_out", "n_rows", "clamp", "scaled", "g_start", "g_stop", "g_scaled", "t_norm", "weighted",
-          "interval", "method", "n_rules", "width", "n_items", "items_cols")
+          "interval", "method", "n_rules", "width", "n_items", "items_cols", "scratch")
 SEGMENTS = ("lo", "hi", "lin_rows", "lin_inputs", "a", "ab", "d", "dc", "left", "right", "height", "g_rows",
             "g_inputs", "g_mean", "g_q", "g_height", "conj_lo", "conj_hi", "weights", "item_start", "rule_start",
             "rule_index", "c_lo", "c_hi", "perm", "items", "defaults", "has_default")
@@ -79,7 +80,7 @@ def pack(evaluator) -> np.ndarray:
                   clamp=evaluator.clamp, scaled=scaled, g_start=g.rows.start if g is not None else 0,
                   g_stop=g.rows.stop if g is not None else 0, g_scaled=g is not None and g.height is not None,
                   t_norm=t_norm, weighted=weighted, interval=interval, method=method, n_rules=conj_lo.shape[0],
-                  width=conj_lo.shape[1], n_items=int(item_start[-1]), items_cols=items.shape[1])
+                  width=conj_lo.shape[1], n_items=int(item_start[-1]), items_cols=items.shape[1], scratch=0)
     parts = [np.ravel(np.asarray(segments[name], dtype=np.int64 if name in INTEGER else np.float64))
              for name in SEGMENTS]
     ints = np.zeros(SEG0 + 2 * len(SEGMENTS), dtype=np.int64)
@@ -88,7 +89,9 @@ def pack(evaluator) -> np.ndarray:
     for k, part in enumerate(parts):
         ints[SEG0 + 2 * k: SEG0 + 2 * k + 2] = offset, part.size
         offset += part.size
-    table = np.empty(offset, dtype=np.float64)
+    ints[HEADER.index("scratch")] = offset
+    m = max(1, int(item_start[-1]))
+    table = np.zeros(offset + 8 + 6 * m + header["n_in"] + header["n_rows"] + header["n_out"], dtype=np.float64)
     table.view(np.int64)[:ints.size] = ints
     for k, part in enumerate(parts):
         start = ints[SEG0 + 2 * k]

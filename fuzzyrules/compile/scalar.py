@@ -3,8 +3,8 @@
 The batch path pays for dicts, input checks, numpy allocations and several Python layers around a few tens of
 nanoseconds of arithmetic. Here one generic kernel (compiled once for every controller, cached on disk) reads
 the controller's packed program (``fused.pack``: one array, the cheapest argument to pass) and takes the
-inputs as a tuple of floats; a thin entry per output count returns the outputs as a tuple of floats. One
-allocation a call (its scratch). The operations are the batch path's, in its order, so the numbers are the
+inputs as a tuple of floats; a thin entry per output count returns the outputs as a tuple of floats. No
+allocation a call (the scratch is the program's own; the entry holds the GIL, so one call uses it at a time). The operations are the batch path's, in its order, so the numbers are the
 same bits:
 
     memberships: `fused.memberships` on one column (the bank's pass, numpy's exp loop, the heights)
@@ -215,7 +215,7 @@ def point_values(values, table):
     f_hi = f_lo + m_all
     w = f_hi + m_all
     y = w + 2 * m_all
-    s = np.empty(y + n_out)
+    s = table[ib[16]:]  # the program's scratch (fused.pack sized it): no allocation a call
     iv = s.view(np.int64)
     lo, hi = ib[seg + 2 * LO], ib[seg + 2 * HI]
     for v in range(n_in):
@@ -266,9 +266,10 @@ def _entry(n_in: int, n_out: int):
     from numba import types
     from numba.np.unsafe.ndarray import to_fixed_tuple
 
-    @jit
     def entry(values, table):
         return to_fixed_tuple(point_values(values, table), n_out)
+
+    entry = jit(entry, nogil=False)  # holds the GIL: one call at a time uses the program's scratch
 
     signature = (types.UniTuple(types.float64, n_in), types.float64[::1])
     entry.compile(signature)
