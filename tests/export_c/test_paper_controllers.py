@@ -81,6 +81,9 @@ def test_attraction_is_the_engine_bit_for_bit_with_the_same_exp(kind, reducer, t
     out, rc = c.evaluate_raw(pts)
     for module in ("fuzzyrules.compile.bank", *(f"fuzzyrules.shapes.{m}" for m in SHAPE_MODULES)):
         monkeypatch.setattr(importlib.import_module(module), "np", _LibmExp())
+    # the bank's own pass, whose np.exp the patch reaches: the fused chunks call numpy's exp loop from compiled
+    # code (the same bits as this path with numpy's exp: tests/compile/test_point_and_threads.py)
+    ev._packed = None
     got = agreement(out, ev.evaluate(pts), ev.outputs, [200.0, 200.0])
     assert got.max_abs == 0.0 and got.equal == 1.0, got
 
