@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from fuzzyrules import _jit
 from fuzzyrules._jit import jit
 from fuzzyrules.compile import fused, numpy_exp
 from fuzzyrules.compile.fused import (AB, C_HI, C_LO, CONJ_HI, CONJ_LO, DC, DEFAULTS, G_HEIGHT, G_INPUTS, G_MEAN,
@@ -261,16 +262,43 @@ def point_values(values, table):
     return s[y:y + n_out]
 
 
-def _entry(n_in: int, n_out: int):
-    """The compiled entry `(values, table) -> tuple of n_out floats` for `n_in` inputs (one per arity)."""
-    from numba import types
+def _tuple_entry(n_out: int):
+    """The jitted `(values, table) -> tuple of n_out floats`: a module-level function per output count for
+    up to `len(_BY_OUTPUTS)` outputs (cached on disk like any kernel), else a closure (compiled per process)."""
     from numba.np.unsafe.ndarray import to_fixed_tuple
 
     def entry(values, table):
         return to_fixed_tuple(point_values(values, table), n_out)
 
-    entry = jit(entry, nogil=False)  # holds the GIL: one call at a time uses the program's scratch
+    return jit(entry, nogil=False)
 
+
+if _jit.ENABLED:
+    from numba.np.unsafe.ndarray import to_fixed_tuple
+
+    # hold the GIL: one call at a time uses the program's scratch
+    def _outputs_1(values, table):
+        return to_fixed_tuple(point_values(values, table), 1)
+
+    def _outputs_2(values, table):
+        return to_fixed_tuple(point_values(values, table), 2)
+
+    def _outputs_3(values, table):
+        return to_fixed_tuple(point_values(values, table), 3)
+
+    def _outputs_4(values, table):
+        return to_fixed_tuple(point_values(values, table), 4)
+
+    _BY_OUTPUTS = {k + 1: jit(f, nogil=False) for k, f in enumerate((_outputs_1, _outputs_2, _outputs_3, _outputs_4))}
+else:
+    _BY_OUTPUTS = {}
+
+
+def _entry(n_in: int, n_out: int):
+    """The compiled entry `(values, table) -> tuple of n_out floats` for `n_in` inputs (one per arity)."""
+    from numba import types
+
+    entry = _BY_OUTPUTS[n_out] if n_out in _BY_OUTPUTS else _tuple_entry(n_out)
     signature = (types.UniTuple(types.float64, n_in), types.float64[::1])
     entry.compile(signature)
     return entry.overloads[signature].entry_point  # called directly: no dispatch on the argument types
