@@ -4,10 +4,10 @@ The batch path pays for dicts, input checks, numpy allocations and several Pytho
 nanoseconds of arithmetic. Here one generic kernel (compiled once for every controller, cached on disk) reads
 the controller's packed program (``fused.pack``: one array, the cheapest argument to pass) and takes the
 inputs as a tuple of floats; a thin entry per output count returns the outputs as a tuple of floats. No
-allocation a call (the scratch is the program's own; the entry holds the GIL, so one call uses it at a time). The operations are the batch path's, in its order, so the numbers are the
-same bits:
+allocation a call (the scratch is the program's own; the entry holds the GIL, so one call uses it at a
+time). The operations are the batch path's, in its order, so the numbers are the same bits:
 
-    memberships: `fused.memberships` on one column (the bank's pass, numpy's exp loop, the heights)
+    memberships: `bank._fill`'s formulas, numpy's exp loop, the heights (`fused.memberships` on one point)
     T1:  y = sum_i F_i c_i / sum_i F_i   (items summed in order, as `kernel._reduce_output`)
     IT2: y = (y_l + y_r) / 2             KM: `typereduce.block`'s search written for one point (`_km`);
                                          EKM, EIASC, exhaustive: `interval_block` itself on one column
