@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzyrules import _jit
-from fuzzyrules.compile import kernel, parallel, scalar
+from fuzzyrules.compile import fused, kernel, parallel, scalar
 from fuzzyrules.compile.antecedent import Antecedents
 from fuzzyrules.compile.bank import MembershipBank
 from fuzzyrules.model.footprint import consequent_interval, footprint_problem, interval_pair, nominal
@@ -155,6 +155,7 @@ class ControllerEvaluator:
         self.error_on_no_fire = controller.no_fire.kind == "error"
         self._general = None
         self._point_entry = None  # the compiled one-point path, built by the first `point` call (scalar.py)
+        self._packed: np.ndarray | None | bool = False  # fused.pack's program; None without one; False: not yet
         self.point_unsupported: str | None = None
         self.threads: int | None = None
         """Threads for large centre-of-sets batches; None: `parallel.threads()` (FUZZYRULES_THREADS, else the cores)."""
@@ -430,7 +431,17 @@ class ControllerEvaluator:
                                zip(*(self._reduce_centroid(plan, w_lo, w_hi) for plan in self._plans)))
         else:  # chunks keep the membership rows in cache; every point is computed the same way
             y, fired = np.empty((2, len(self._plans), n)), np.empty((len(self._plans), n), dtype=bool)
-            if n <= COS_CHUNK:
+            table = self._program()
+            if table is not None:  # chunks in GIL-free calls (fused.py), shared out among `threads` threads
+                xs, count = np.ascontiguousarray(xs), parallel.threads() if self.threads is None else self.threads
+                if n <= COS_CHUNK or count <= 1:
+                    fused.cos_chunk(table, xs, 0, n, y[0], y[1], fired)
+                else:
+                    counter, chunks = np.zeros(2, dtype=np.int64), -(-n // COS_CHUNK)
+                    parallel.run_shared(lambda: fused.cos_shared(table, xs, n, COS_CHUNK, counter, y[0], y[1],
+                                                                 fired), min(count, chunks),
+                                        lambda: counter[1] >= chunks)
+            elif n <= COS_CHUNK:
                 self._cos(self._memberships(xs), y, fired)
             else:  # the chunks on `threads` threads (parallel.py): the same chunks, the same bits, whatever the count
                 parallel.run_chunks(n, COS_CHUNK, lambda part: self._cos(self._memberships(np.ascontiguousarray(
@@ -442,6 +453,13 @@ class ControllerEvaluator:
                 if not fired[o].all():
                     y_l[o], y_r[o] = self._no_fire(plan, y_l[o], y_r[o], fired[o], values)
         return xs, shape, y_l, y_r
+
+    def _program(self) -> np.ndarray | None:
+        """The packed program of the fused batch kernel and the compiled point (`fused.pack`), None when
+        `fused.supported` says this controller has none; built on first use."""
+        if self._packed is False:
+            self._packed = fused.pack(self) if fused.supported(self) is None else None
+        return self._packed
 
     def _no_fire(self, plan: OutputPlan, y_l, y_r, fired, values):
         if plan.default is None:
