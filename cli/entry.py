@@ -36,7 +36,15 @@ def main() -> None:
         sys.stderr.flush()
     from fuzzyrules_cli.main import main as run
 
-    run()
+    try:
+        run()
+    finally:
+        # At exit the interpreter's last collections walk every object still alive, nearly all of them the
+        # start-up's (modules, classes, validators, tables), which are no garbage: 70 ms of `fuzzy check` at
+        # Python's default threshold, 170 ms at ours (nothing was promoted). Frozen, they are left to the end
+        # of the process. Nothing is lost: every output is written and closed before (atomic writes), and
+        # atexit handlers (Dask's, logging's) still run.
+        gc.freeze()
 
 
 def _interrupted_while_starting(signum, frame) -> None:
