@@ -113,8 +113,11 @@ def test_simulate_a_paper_scenario_by_name_gives_the_checkouts_trajectory(instal
     here = _run([Path(sys.executable).with_name("fuzzy"), "simulate", ROOT / "scenarios" / "fig14_circle_obstacles.toml",
                  "--type", "it2", "--out", tmp_path / "checkout"], ROOT)
     assert here.returncode == 0, here.stderr
+    # The installed package runs its numpy twins (FUZZYRULES_JIT=0), which give the compiled kernels' bits
+    # (tests/compile), so this also checks them against the checkout's compiled run. Compiling every
+    # kernel cold in the fresh venv took 80-90 s, a quarter of the suite's time on one worker.
     there = _run([installed["bin"] / "fuzzy", "simulate", "fig14", "--type", "it2", "--out", "run"],
-                 installed["top"], installed["env"])
+                 installed["top"], {**installed["env"], "FUZZYRULES_JIT": "0"})
     assert there.returncode == 0, there.stdout + there.stderr
     ran = installed["top"] / "run"
     assert (ran / "metrics.json").read_text() == (tmp_path / "checkout" / "metrics.json").read_text()
