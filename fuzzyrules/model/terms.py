@@ -276,15 +276,17 @@ class Formula(Node):
 
 
 SHAPES = (Triangle, Trapezoid, Gaussian, Gaussian2, Bell, Sigmoid, ZShape, SShape, PiShape, Rectangle, Ramp, Spike,
-          Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Elliptic, Discrete, Constant,
-          Linear, Formula)
+          Cosine, Concave, Binary, SigmoidDifference, SigmoidProduct, Arc, SemiEllipse, Elliptic, Discrete,
+          Constant, Linear, Formula)
 """What a term's shape may be: a membership function or a consequent value."""
 
 Shape = one_of(*SHAPES)
 
-MEMBERSHIP_SHAPES: dict[str, type] = {cls.model_fields["kind"].default: cls for cls in SHAPES if issubclass(cls, _Shape)}
-"""DSL name -> shape class, for the membership functions a user may call by name (the union's `_Shape`s, in
-its order)."""
+MEMBERSHIP_SHAPES: dict[str, type] = {
+    cls.model_fields["kind"].default: cls for cls in SHAPES if issubclass(cls, _Shape)
+}
+"""DSL name -> shape class, for the membership functions a user may call by name (the `_Shape`s of
+`SHAPES`, in its order)."""
 
 VALUE_TERMS: dict[str, type] = {"linear": Linear, "formula": Formula}
 """DSL name -> consequent-value class (Takagi-Sugeno consequents that depend on the inputs)."""
