@@ -81,38 +81,16 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
 
 
 def pytest_configure(config):
-    """Compile the numba kernels once, in the main process, before pytest-xdist starts its workers: they then
-    load them from the on-disk cache instead of each compiling the same kernels at the same time."""
+    """Compile the numba kernels once, in two processes, before pytest-xdist starts its workers: they then
+    load them from the on-disk cache instead of each compiling the same kernels at the same time
+    (tests/warm.py). Without workers the tests compile what they use as they go."""
     if hasattr(config, "workerinput") or config.option.collectonly:
         return  # an xdist worker (the main process warmed the cache), or nothing runs
-    warm_jit_cache()
-
-
-def warm_jit_cache() -> None:
-    """Run every jitted kernel once: the paper's controllers (T1, and IT2 with each reducer), one point and a
-    batch, and a short closed-loop run of both types (the robot's kernels)."""
-    import numpy as np
-
-    import fuzzyrules
-    from fuzzyrules._jit import ENABLED
-    from fuzzyrules.sim.loop import Options, simulate
-    from fuzzyrules.sim.scenario import load_scenario
-
-    if not ENABLED:
+    if getattr(config.option, "numprocesses", None) in (None, 0):
         return
-    attraction = fuzzyrules.load(RULES_DIR / "attraction.rules")
-    avoidance = fuzzyrules.load(RULES_DIR / "avoidance.rules")
-    batch = {"d": np.linspace(0.0, 700.0, 16), "phi": np.linspace(-1.5, 1.5, 16)}
-    for kind, reducer in (("t1", None), ("it2", "km"), ("it2", "ekm"), ("it2", "eiasc"), ("it2", "exhaustive")):
-        ev = fuzzyrules.compile(attraction, "attraction", kind, reducer=reducer)
-        ev.evaluate(batch)
-        ev.evaluate({"d": 100.0, "phi": 0.1})
-    scenario = load_scenario(ROOT / "scenarios" / "fig13_safe_circle.toml")
-    short = scenario.model_copy(update={"control": scenario.control.model_copy(update={"t_max": 1.0})})
-    for kind in ("t1", "it2"):
-        system = fuzzyrules.compile(avoidance, "avoidance", kind)
-        system.evaluate({**{f"d{k}": np.linspace(0.0, 100.0, 4) for k in range(8)}, "tie": np.ones(4)})
-        simulate([short], [0], Options(kind=kind))
+    from tests.warm import warm_in_parallel
+
+    warm_in_parallel()
 
 
 @pytest.fixture

@@ -52,20 +52,28 @@ def installed(tmp_path_factory) -> dict:
     """A fresh venv (outside the checkout) with the wheel built from the sdist: its paths and environment."""
     top = tmp_path_factory.mktemp("wheel")
     dist, venv = top / "dist", top / "venv"
-    built = _run([sys.executable, "-m", "build", "--sdist", "--outdir", dist, ROOT], cwd=top)
+    # The build backend is the test environment's own setuptools (the test extra asks for the version
+    # pyproject's build-system names): an isolated build would set up a build venv twice, a fifth of the
+    # fixture's cost, to test pip rather than our package.
+    built = _run([sys.executable, "-m", "build", "--sdist", "--no-isolation", "--outdir", dist, ROOT], cwd=top)
     _needs_registry(built, "building the sdist")
     [sdist] = dist.glob("fuzzyrules-*.tar.gz")
-    wheel = _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", dist, sdist], cwd=top)
+    wheel = _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", dist, sdist],
+                 cwd=top)
     _needs_registry(wheel, "building the wheel from the sdist")
     [whl] = dist.glob("fuzzyrules-*.whl")
-    _run([sys.executable, "-m", "venv", venv], cwd=top).check_returncode()
+    # no pip of its own: this environment's pip installs into it (`pip --python`), which saves seeding one
+    _run([sys.executable, "-m", "venv", "--without-pip", venv], cwd=top).check_returncode()
     # a clean environment: no PYTHONPATH (the checkout must not be importable), a cache folder of its own
     # (the new install compiles its numba kernels and parser tables afresh), the user's pip settings and
     # pip's cache kept (the dependencies install from it when they can)
     env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "VIRTUAL_ENV", "NUMBA_", "XDG_CACHE"))}
     env.update(XDG_CACHE_HOME=str(top / "cache"), NO_COLOR="1", COLUMNS="150",
                PIP_CACHE_DIR=os.environ.get("PIP_CACHE_DIR", str(Path.home() / ".cache" / "pip")))
-    install = _run([venv / "bin" / "python", "-m", "pip", "install", "-q", whl], cwd=top, env=env)
+    # --no-compile: the dependencies' bytecode is written when a module is first imported, not all of it
+    # up front (half of the install's time)
+    install = _run([sys.executable, "-m", "pip", "--python", venv / "bin" / "python", "install", "-q", "--no-compile",
+                    whl], cwd=top, env=env)
     _needs_registry(install, "installing the wheel")
     return {"top": top, "bin": venv / "bin", "env": env, "whl": whl, "sdist": sdist}
 
