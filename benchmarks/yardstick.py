@@ -50,11 +50,23 @@ def _chunked(fn, d, phi):
     return run
 
 
+def _calls(fn, pts):
+    """`run(k)`: fn(a, b) on the first k points, each result dropped as a control loop drops it. Keeping
+    every result (a list of k tuples) made the cyclic garbage collector run over the growing list, the same
+    few hundred nanoseconds a call for every engine: measured at load 4.5, 8.0x interleaved with the list,
+    9.8x with the collector off, 10.6x dropping the results (T1 `point()` / `scalar_t1_wa`)."""
+    def run(k):
+        for a, b in pts[:k]:
+            fn(a, b)
+    return run
+
+
 def _points_loop(fn, d, phi, cfg: Settings):
-    """(timing, outputs) of `fn(d, phi)` -> (VR, VL) on one point at a time, the floats made beforehand."""
+    """(timing, outputs) of `fn(d, phi)` -> (VR, VL) on one point at a time, the floats made beforehand; the
+    outputs (for the agreement check) from one more, untimed pass."""
     pts = [(float(a), float(b)) for a, b in zip(d, phi)]
-    timing, out = measure(lambda k: [fn(a, b) for a, b in pts[:k]], len(pts), cfg.repeats, cfg.budget)
-    out = np.array(out)
+    timing, _ = measure(_calls(fn, pts), len(pts), cfg.repeats, cfg.budget)
+    out = np.array([fn(a, b) for a, b in pts[:timing.points]])
     return timing, {"VR": out[:, 0], "VL": out[:, 1]}
 
 
@@ -119,8 +131,7 @@ def yardstick_case(cfg: Settings) -> list[Row]:
         row = Row(case, engine, "single", timing, note="yardstick (../shared/bench), one point per call")
         agreement(row, got, out, TOL)
         pts = [(float(a), float(b)) for a, b in zip(d[:50_000], phi[:50_000])]
-        row.extra["paired_ratio"] = paired_ratio(lambda k: [ours.point(a, b) for a, b in pts[:k]],
-                                                 lambda k: [fn(a, b) for a, b in pts[:k]])
+        row.extra["paired_ratio"] = paired_ratio(_calls(ours.point, pts), _calls(fn, pts))
         rows.append(row)
         for engine, fn in batch_refs:
             ours.threads = 1

@@ -157,46 +157,49 @@ def _memberships(table, ib, s, x, rows, call):
 @jit
 def _fire(table, ib, s, rows, f_lo, f_hi):
     """s[U(f_lo:f_lo + n_items)] = each item's rules' lower firing summed in rule order (IT2: at f_hi, the
-    upper firing): the sums of `kernel._fire_all` (from 0.0, its rules ascending) item by item, each in a
-    register rather than in memory (a rule that two outputs conclude fires once for each); at offsets as
-    `_memberships`."""
+    upper firing), as `kernel._fire_all` sums them: from 0.0, rules ascending, each rule fired once and added
+    to the item it concludes for each output (``items``, the program's `kernel.item_of`). Rule by rule, the
+    products are independent and the items' sums interleave; item by item (rule_index order), one chain of
+    dependent additions ran the length of all the rules' firing. At offsets as `_memberships`."""
     seg = fused.SEG0
-    width, t_norm = ib[U(13)], ib[U(8)]
+    width, t_norm, n_rules, n_items, cols = ib[U(13)], ib[U(8)], ib[U(12)], ib[U(14)], ib[U(15)]
     conj_lo, conj_hi, weights = ib[U(seg + 2 * CONJ_LO)], ib[U(seg + 2 * CONJ_HI)], ib[U(seg + 2 * WEIGHTS)]
-    rule_start, rule_index = ib[U(seg + 2 * RULE_START)], ib[U(seg + 2 * RULE_INDEX)]
+    items = ib[U(seg + 2 * ITEMS)]
     weighted, interval = ib[U(9)] != 0, ib[U(10)] != 0
-    if width == 2 and not weighted and t_norm == 1:  # the usual rules: the same steps, no inner loops
-        for i in range(ib[U(14)]):
-            acc_lo, acc_hi = 0.0, 0.0
-            for q in range(ib[U(rule_start + i)], ib[U(rule_start + i + 1)]):
-                at = 2 * ib[U(rule_index + q)]
-                acc_lo += s[U(rows + ib[U(conj_lo + at)])] * s[U(rows + ib[U(conj_lo + at + 1)])]
-                if interval:
-                    acc_hi += s[U(rows + ib[U(conj_hi + at)])] * s[U(rows + ib[U(conj_hi + at + 1)])]
-            s[U(f_lo + i)] = acc_lo
-            s[U(f_hi + i)] = acc_hi
+    for i in range(n_items):
+        s[U(f_lo + i)] = 0.0
+        s[U(f_hi + i)] = 0.0
+    if width == 2 and not weighted and t_norm == 1 and cols == 2 and not interval:  # T1's usual rules
+        for r in range(n_rules):
+            at = U(conj_lo + 2 * r)
+            t = s[U(rows + ib[at])] * s[U(rows + ib[at + U(1)])]
+            i0, i1 = ib[U(items + 2 * r)], ib[U(items + 2 * r + 1)]
+            if i0 >= 0:
+                s[U(f_lo + i0)] += t
+            if i1 >= 0:
+                s[U(f_lo + i1)] += t
         return
-    for i in range(ib[U(14)]):
-        acc_lo, acc_hi = 0.0, 0.0
-        for q in range(ib[U(rule_start + i)], ib[U(rule_start + i + 1)]):
-            at = ib[U(rule_index + q)] * width
-            t = s[U(rows + ib[U(conj_lo + at)])]
+    for r in range(n_rules):
+        at = r * width
+        t = s[U(rows + ib[U(conj_lo + at)])]
+        for k in range(1, width):
+            v = s[U(rows + ib[U(conj_lo + at + k)])]
+            t = t * v if t_norm == 1 else min(t, v)
+        if weighted:
+            t = t * table[U(weights + r)]
+        u = 0.0
+        if interval:
+            u = s[U(rows + ib[U(conj_hi + at)])]
             for k in range(1, width):
-                v = s[U(rows + ib[U(conj_lo + at + k)])]
-                t = t * v if t_norm == 1 else min(t, v)
+                v = s[U(rows + ib[U(conj_hi + at + k)])]
+                u = u * v if t_norm == 1 else min(u, v)
             if weighted:
-                t = t * table[U(weights + ib[U(rule_index + q)])]
-            acc_lo += t
-            if interval:
-                u = s[U(rows + ib[U(conj_hi + at)])]
-                for k in range(1, width):
-                    v = s[U(rows + ib[U(conj_hi + at + k)])]
-                    u = u * v if t_norm == 1 else min(u, v)
-                if weighted:
-                    u = u * table[U(weights + ib[U(rule_index + q)])]
-                acc_hi += u
-        s[U(f_lo + i)] = acc_lo
-        s[U(f_hi + i)] = acc_hi
+                u = u * table[U(weights + r)]
+        for o in range(cols):
+            i = ib[U(items + r * cols + o)]
+            if i >= 0:
+                s[U(f_lo + i)] += t
+                s[U(f_hi + i)] += u
 
 
 @jit
