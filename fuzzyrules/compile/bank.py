@@ -54,13 +54,12 @@ def _fill(xs, out, rows, inputs, a, ab, d, dc, left_step, right_step, height, sc
             fall = (v <= dg) * 1.0 if right_step[g] else min(max((dg - v) / dcg, 0.0), 1.0)
             mu = min(rise, fall)
             row[j] = mu * hg + 0.0 if scaled else mu
-    for g in range(g_rows.shape[0]):
-        x = xs[g_inputs[g]]
-        row = out[g_rows[g]]
+    for g in range(g_rows.shape[0]):  # indexed, not through row views: a view a row cost more than a small block
+        v_in, v_out = np.uint64(g_inputs[g]), np.uint64(g_rows[g])
         mean, q = g_mean[g], g_sigma[g]  # q = 2 sigma^2
         for j in range(n):
-            dx = x[j] - mean
-            row[j] = -(dx * dx) / q
+            dx = xs[v_in, np.uint64(j)] - mean
+            out[v_out, np.uint64(j)] = -(dx * dx) / q
 
 
 def _vector_kind(shape) -> str | None:

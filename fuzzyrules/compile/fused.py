@@ -118,29 +118,6 @@ def ints(table, k):
     return ib[start:start + ib[SEG0 + 2 * k + 1]]
 
 
-@jit
-def memberships(table, xs, rows, call):
-    """rows (n_rows, nb) = the membership rows of inputs `xs` (n_in, nb), as `MembershipBank.evaluate`:
-    the compiled pass, numpy's exp on the gaussian rows (contiguous: `rows` is C-contiguous), the heights,
-    the ones row last. `call` is (5,) int64 scratch for the exp loop."""
-    ib = table.view(np.int64)
-    nb = rows.shape[1]
-    g_start, g_stop = ib[5], ib[6]
-    _fill(xs, rows, ints(table, LIN_ROWS), ints(table, LIN_INPUTS), floats(table, A), floats(table, AB),
-          floats(table, D), floats(table, DC), ints(table, LEFT), ints(table, RIGHT), floats(table, HEIGHT),
-          ib[4] != 0, ints(table, G_ROWS), ints(table, G_INPUTS), floats(table, G_MEAN), floats(table, G_Q))
-    numpy_exp.exp_flat(rows.ctypes.data, g_start * nb, g_stop * nb, call)
-    if ib[7]:
-        g_height = floats(table, G_HEIGHT)
-        for g in range(g_stop - g_start):
-            row, h = rows[g_start + g], g_height[g]
-            for j in range(nb):
-                row[j] = row[j] * h + 0.0
-    ones = rows[ib[2] - 1]
-    for j in range(nb):
-        ones[j] = 1.0
-
-
 def _fetch_add():
     """`fetch_add(counter, value)`: atomically counter[0] += value, returning the value before (LLVM's
     atomicrmw), so that threads can share out chunks without the GIL."""
@@ -195,6 +172,14 @@ def cos_chunk(table, xs, start, stop, y_l, y_r, fired):
     weights, rule_start, rule_index = floats(table, WEIGHTS), ints(table, RULE_START), ints(table, RULE_INDEX)
     c_lo, c_hi, perm = floats(table, C_LO), floats(table, C_HI), ints(table, PERM)
     t_norm, weighted, interval, method = ib[8], ib[9] != 0, ib[10] != 0, ib[11]
+    # the membership tables' views once a chunk: a view costs more than the arithmetic of a small block
+    lin_rows, lin_inputs, a, ab = ints(table, LIN_ROWS), ints(table, LIN_INPUTS), floats(table, A), floats(table, AB)
+    d, dc, left, right, height = floats(table, D), floats(table, DC), ints(table, LEFT), ints(table, RIGHT), \
+        floats(table, HEIGHT)
+    g_rows, g_inputs, g_mean, g_q = ints(table, G_ROWS), ints(table, G_INPUTS), floats(table, G_MEAN), \
+        floats(table, G_Q)
+    g_height = floats(table, G_HEIGHT)
+    g_start, g_stop, scaled = ib[5], ib[6], ib[4] != 0
     for s in range(start, stop, BLOCK):
         nb = min(BLOCK, stop - s)
         x = x_flat[:n_in * nb].reshape((n_in, nb))
@@ -202,6 +187,15 @@ def cos_chunk(table, xs, start, stop, y_l, y_r, fired):
             for j in range(nb):
                 x[v, j] = xs[v, s + j]
         rows = rows_flat[:n_rows * nb].reshape((n_rows, nb))
-        memberships(table, x, rows, call)
+        _fill(x, rows, lin_rows, lin_inputs, a, ab, d, dc, left, right, height, scaled, g_rows, g_inputs, g_mean,
+              g_q)
+        numpy_exp.exp_flat(rows.ctypes.data, g_start * nb, g_stop * nb, call)
+        if ib[7]:
+            for g in range(g_stop - g_start):
+                h = g_height[g]
+                for j in range(nb):
+                    rows[g_start + g, j] = rows[g_start + g, j] * h + 0.0
+        for j in range(nb):
+            rows[n_rows - 1, j] = 1.0
         cos_block(rows, 0, nb, s, conj_lo, conj_hi, t_norm, weights, weighted, interval, method, item_start,
                   rule_start, rule_index, c_lo, c_hi, perm, items, buffers, y_l, y_r, fired)

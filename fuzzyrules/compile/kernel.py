@@ -52,9 +52,8 @@ def _fire_all(rows, conj, t_norm, weights, weighted, start, nb, item_of, n_items
     """
     width = conj.shape[1]
     for i in range(n_items):
-        fi = f[i]
         for j in range(nb):
-            fi[j] = 0.0
+            f[np.uint64(i), np.uint64(j)] = 0.0
     if nb < SMALL:
         _fire_all_small(rows, conj, t_norm, weights, weighted, start, nb, item_of, f)
         return
@@ -147,27 +146,26 @@ def _reduce_output(o, f_lo, f_hi, interval_type, method, a, b, c_lo, c_hi, perm,
     _, _, total, col_lo, col_hi, index, out_l, out_r, scratch, num = buffers
     m = b - a
     upper = f_hi if interval_type else f_lo
-    row = upper[0]
-    for j in range(nb):
-        total[j] = row[j]
+    u = np.uint64
+    for j in range(nb):  # indexed, not through row views (a view a row cost more than a small block)
+        total[u(j)] = upper[0, u(j)]
     for i in range(1, m):
-        row = upper[i]
         for j in range(nb):
-            total[j] += row[j]
+            total[u(j)] += upper[u(i), u(j)]
     if not interval_type:  # T1: the weighted average, summed item by item as numpy does
-        row, c = f_lo[0], c_lo[a]
+        c = c_lo[a]
         for j in range(nb):
-            num[j] = row[j] * c
+            num[u(j)] = f_lo[0, u(j)] * c
         for i in range(1, m):
-            row, c = f_lo[i], c_lo[a + i]
+            c = c_lo[a + i]
             for j in range(nb):
-                num[j] += row[j] * c
+                num[u(j)] += f_lo[u(i), u(j)] * c
         for j in range(nb):
-            ok = total[j] > 0
-            y = num[j] / total[j] if ok else np.nan
-            y_l[o, start + j] = y
-            y_r[o, start + j] = y
-            fired[o, start + j] = ok
+            ok = total[u(j)] > 0
+            y = num[u(j)] / total[u(j)] if ok else np.nan
+            y_l[u(o), u(start + j)] = y
+            y_r[u(o), u(start + j)] = y
+            fired[u(o), u(start + j)] = ok
         return
     alive = 0  # the columns that fire: the reducers assume some upper firing
     for j in range(nb):

@@ -7,7 +7,7 @@ inputs as a tuple of floats; a thin entry per output count returns the outputs a
 allocation a call (the scratch is the program's own; the entry holds the GIL, so one call uses it at a
 time). The operations are the batch path's, in its order, so the numbers are the same bits:
 
-    memberships: `bank._fill`'s formulas, numpy's exp loop, the heights (`fused.memberships` on one point)
+    memberships: `bank._fill`'s formulas, numpy's exp loop, the heights (`fused.cos_chunk`'s on one point)
     T1:  y = sum_i F_i c_i / sum_i F_i   (items summed in order, as `kernel._reduce_output`)
     IT2: y = (y_l + y_r) / 2             KM: `typereduce.block`'s search written for one point (`_km`);
                                          EKM, EIASC, exhaustive: `interval_block` itself on one column
@@ -120,7 +120,7 @@ def _interval(method, c_lo, c_hi, perm, f_lo, f_hi, w, order, k):
 
 @jit
 def _memberships(table, ib, s, x, rows, call):
-    """s[rows:rows + n_rows] = the membership rows at the one point s[x:x + n_in]: `fused.memberships`'s
+    """s[rows:rows + n_rows] = the membership rows at the one point s[x:x + n_in]: `fused.cos_chunk`'s
     formulas (`bank._fill`'s, numpy's exp loop, the heights, the ones row). Tables and scratch `s` are read
     at offsets, not through views: a view costs more than the arithmetic it serves here."""
     seg = fused.SEG0
