@@ -145,21 +145,19 @@ def _reduce_output(o, f_lo, f_hi, interval_type, method, a, b, c_lo, c_hi, perm,
     """Output o's y_l, y_r and fired for the block, from its items' grouped firing f_lo, f_hi (m, :nb)."""
     _, _, total, col_lo, col_hi, index, out_l, out_r, scratch, num = buffers
     m = b - a
-    upper = f_hi if interval_type else f_lo
     u = np.uint64
-    for j in range(nb):  # indexed, not through row views (a view a row cost more than a small block)
-        total[u(j)] = upper[0, u(j)]
-    for i in range(1, m):
+    if not interval_type:  # T1: the weighted average, summed item by item as numpy does, total and numerator
+        c = c_lo[a]        # in one pass over the items (the same sums, each row read once)
         for j in range(nb):
-            total[u(j)] += upper[u(i), u(j)]
-    if not interval_type:  # T1: the weighted average, summed item by item as numpy does
-        c = c_lo[a]
-        for j in range(nb):
-            num[u(j)] = f_lo[0, u(j)] * c
+            v = f_lo[0, u(j)]
+            total[u(j)] = v
+            num[u(j)] = v * c
         for i in range(1, m):
             c = c_lo[a + i]
             for j in range(nb):
-                num[u(j)] += f_lo[u(i), u(j)] * c
+                v = f_lo[u(i), u(j)]
+                total[u(j)] += v
+                num[u(j)] += v * c
         for j in range(nb):
             ok = total[u(j)] > 0
             y = num[u(j)] / total[u(j)] if ok else np.nan
@@ -167,6 +165,11 @@ def _reduce_output(o, f_lo, f_hi, interval_type, method, a, b, c_lo, c_hi, perm,
             y_r[u(o), u(start + j)] = y
             fired[u(o), u(start + j)] = ok
         return
+    for j in range(nb):  # indexed, not through row views (a view a row cost more than a small block)
+        total[u(j)] = f_hi[0, u(j)]
+    for i in range(1, m):
+        for j in range(nb):
+            total[u(j)] += f_hi[u(i), u(j)]
     alive = 0  # the columns that fire: the reducers assume some upper firing
     for j in range(nb):
         ok = total[j] > 0
