@@ -20,7 +20,7 @@ from fuzzyrules.errors import CompileError, error
 from fuzzyrules.robot.kinematics import advance, arc, saturate_wheels, unicycle_to_wheels, wrap
 from fuzzyrules.robot.sensors import SensorModel, read
 from fuzzyrules.robot.world import Worlds, clearance
-from fuzzyrules.sim import escape, noise, robust
+from fuzzyrules.sim import escape, noise, robust, sensormap
 from fuzzyrules.sim.limits import LIMITS
 from fuzzyrules.sim.metrics import compute_metrics
 from fuzzyrules.sim.result import APPROACH, ATTRACT, AVOID, COLLIDED, DONE, TIMEOUT, TRACK, SimResult
@@ -67,7 +67,7 @@ def check_options(options: Options) -> None:
         raise CompileError(problems)
 
 
-SHARED = ("control", "sliding_mode", "approach", "disturbances", "sensors")
+SHARED = ("control", "sliding_mode", "approach", "disturbances", "sensors", "map")
 """Scenario sections that every scenario of one lockstep batch must share."""
 
 
@@ -171,6 +171,11 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
     attractions, avoidances = _by_controller(controllers, 0), _by_controller(controllers, 1)
 
     pose = np.array([[*s.robot.start, s.robot.heading] for s in scenarios], dtype=float)
+    first = targets.at(np.zeros(n))
+    mapping = setup.map
+    charted = (sensormap.SensorMap(pose[:, :2], np.column_stack([first.x, first.y]), mapping.cell,
+                                   mapping.inflate, mapping.lookahead, mapping.replan)
+               if hardened and mapping.enabled else None)  # robust: the sensor map (`fuzzyrules.sim.sensormap`)
     mode = np.full(n, ATTRACT)
     tie = np.ones(n)
     substeps = int(round(c.period / c.dt))
@@ -190,13 +195,20 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
         dx, dy = ref.x + seen[:, 0] - pose[:, 0], ref.y + seen[:, 1] - pose[:, 1]
         distance = np.hypot(dx, dy)
         bearing = wrap(np.arctan2(dy, dx) - pose[:, 2])
-        side = np.where(bearing >= 0, 1.0, -1.0)
+        aim = bearing  # robust with `[map] enabled`: toward the sensor map's waypoint
+        if charted is not None:
+            running = (mode != DONE) & (mode != COLLIDED) & (mode != TIMEOUT)
+            charted.add_hits(pose, estimate, model, running)
+            point, _ = charted.aim(t, pose, np.column_stack([pose[:, 0] + dx, pose[:, 1] + dy]),
+                                running & np.isin(mode, (ATTRACT, AVOID)))
+            aim = wrap(np.arctan2(point[:, 1] - pose[:, 1], point[:, 0] - pose[:, 0]) - pose[:, 2])
+        side = np.where(aim >= 0, 1.0, -1.0)
         tie = np.where(mode == AVOID, tie, side)  # latched at the start of an obstacle episode
 
         fuzzy_wheels = np.zeros((n, 4))  # VR_a, VL_a, VR_o, VL_o
         danger = np.zeros(n)
         for attraction, robots in attractions:
-            att = attraction.evaluate({"d": distance[robots], "phi": np.clip(bearing[robots], -np.pi / 2, np.pi / 2)})
+            att = attraction.evaluate({"d": distance[robots], "phi": np.clip(aim[robots], -np.pi / 2, np.pi / 2)})
             fuzzy_wheels[robots, :2] = np.column_stack([att["VR"], att["VL"]])
         for avoidance, robots in avoidances:
             inputs = {f"d{j}": estimate[robots, j] for j in range(8)}
@@ -209,8 +221,13 @@ def simulate(scenarios: Sequence[Scenario], seeds: Sequence[int], options: Optio
         if hardened:
             ahead, behind = robust.free_distance(estimate, model, body.radius)
             before = mode
+            toward = robust.free_along(estimate, model, body.radius, aim)  # the free way (robust.WAY)
+            # not while hugging an obstacle (a front or side reading below escape.NEAR within escape.HUG s), as
+            # the escape's approach rule: a box corner between the cones' rays reads several mm too far there
+            way = ((robust.WAY > 0) & (np.abs(aim) <= np.pi / 2) & (toward >= np.minimum(robust.WAY, distance))
+                   & (t - stuck.near_at >= escape.HUG))
             mode = _select_robust(mode, running, estimate[:, FRONT_AND_SIDES].min(axis=1), danger, distance,
-                                  ref.stopped, near, c, ahead, t - avoid_since)
+                                  ref.stopped, near, c, ahead, t - avoid_since, way)
             mode = escape.select(stuck, mode, running, t, pose, distance, bearing, estimate, model, body.radius,
                                  escaping, ahead, ref.stopped, c.d_track)
             avoid_since = np.where((mode == AVOID) & (before != AVOID), t, avoid_since)
@@ -279,10 +296,12 @@ def _select(mode, running, nearest, danger, distance, stopped, near_final, c) ->
     return np.where(running, new, mode)
 
 
-def _select_robust(mode, running, nearest, danger, distance, stopped, near_final, c, ahead, avoiding) -> np.ndarray:
-    """The paper's selection with the robust stack's hand-back and dwell (`fuzzyrules.sim.robust`)."""
-    obstacle_on = (nearest < c.d_on) | (danger > c.io_on)
-    obstacle_off = (nearest > c.d_off) & (avoiding >= robust.DWELL)
+def _select_robust(mode, running, nearest, danger, distance, stopped, near_final, c, ahead, avoiding,
+                   way) -> np.ndarray:
+    """The paper's selection with the robust stack's hand-back, dwell and free way (`fuzzyrules.sim.robust`);
+    `way` (N,) bool: the way toward the target (the aim) is free, so an obstacle beside it is no reason to avoid."""
+    obstacle_on = ((nearest < c.d_on) | (danger > c.io_on)) & ~way
+    obstacle_off = ((nearest > c.d_off) | way) & (avoiding >= robust.DWELL)
     deliberative = np.isin(mode, (TRACK, APPROACH))
     blocked = (ahead < robust.D_BLOCK) & (distance > ahead + robust.D_BLOCK)  # an obstacle before the target
     new = mode.copy()

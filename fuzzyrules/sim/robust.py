@@ -30,6 +30,10 @@
   the target lies beyond the obstacle, and avoidance returns to tracking (not to attraction) when the target
   is still within the capture distance.
 * **Dwell.** Avoidance lasts at least `DWELL` s once entered (against mode chatter).
+* **A free way.** An obstacle is no reason to avoid while the way toward the target is free: it lies within
+  90 degrees of the heading and the body could translate toward it by min(WAY, d) (`free_along` at the
+  target's bearing). Attraction starts (or goes on) beside a wall or disc instead of avoidance following the
+  boundary away from the target; the governor bounds its command as any other.
 * **A target filter** for the sliding mode: x^_k = p_k + a (z_k - p_k), with the prediction
   p_k = x^_{k-1} + v_ref Tc from the reference velocity, so a constant motion has no lag.
 """
@@ -55,6 +59,8 @@ GAIN = 0.5  # of the free distance used per controller period
 V_BACK = 20.0  # mm/s: the fastest reverse, and only avoidance reverses (the ring is nearly blind at 120-150 deg)
 D_BLOCK = 15.0  # mm: tracking hands back to avoidance when the free distance ahead is below
 DWELL = 0.5  # s: shortest avoidance episode
+WAY = 40.0  # mm: the free translation toward the target that makes an obstacle beside the way no reason to avoid
+# (25 and 60 mm were worse on clutter_30, 60 by 4 layouts of 41); 0 turns the rule off
 FILTER = 0.1  # weight of a new target measurement
 RULES = "avoidance_robust.rules"
 

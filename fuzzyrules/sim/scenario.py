@@ -279,6 +279,16 @@ class Escape(_Section):
         return self
 
 
+class Map(_Section):
+    """The robust stack's sensor map and grid planner (`fuzzyrules.sim.sensormap`); the paper preset ignores it."""
+
+    enabled: Annotated[bool, Field(strict=True)] = False  # true or false, not 1 (off: it did not pay, README)
+    cell: Annotated[float, Number, Field(ge=2, le=50, allow_inf_nan=False)] = 10.0  # mm, grid cell size
+    inflate: Annotated[float, Number, Field(ge=0, le=100, allow_inf_nan=False)] = 25.0  # mm blocked round a hit
+    lookahead: Positive = 60.0  # mm along the plan to the waypoint
+    replan: Positive = 0.5  # s, shortest time between two plans of a robot
+
+
 class Scenario(_Section):
     """One simulation setup."""
 
@@ -294,6 +304,7 @@ class Scenario(_Section):
     approach: Approach = Approach()
     disturbances: Disturbances = Disturbances()
     escape: Escape = Escape()
+    map: Map = Map()
     source: str = Field(default="<scenario>", exclude=True)
 
     def build_world(self) -> RobotWorld:
