@@ -32,8 +32,10 @@
 * **Dwell.** Avoidance lasts at least `DWELL` s once entered (against mode chatter).
 * **A free way.** An obstacle is no reason to avoid while the way toward the target is free: it lies within
   90 degrees of the heading and the body could translate toward it by min(WAY, d) (`free_along` at the
-  target's bearing). Attraction starts (or goes on) beside a wall or disc instead of avoidance following the
-  boundary away from the target; the governor bounds its command as any other.
+  target's bearing), unless a front or side sensor read below the escape's NEAR within its HUG s (hugging an
+  obstacle, where a box corner between the cones' rays reads several mm too far). Attraction starts (or goes
+  on) beside a wall or disc instead of avoidance following the boundary away from the target; the governor
+  bounds its command as any other.
 * **A target filter** for the sliding mode: x^_k = p_k + a (z_k - p_k), with the prediction
   p_k = x^_{k-1} + v_ref Tc from the reference velocity, so a constant motion has no lag.
 """

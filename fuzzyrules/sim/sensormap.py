@@ -14,10 +14,12 @@ the first measured target, built only from what it senses:
   `replan` s. The cells within `inflate` of the robot and of the target are free for the search (a robot
   beside a wall, a target parked at one).
 * **Aim.** The waypoint is the cell reached from the robot's cell by `lookahead` / h steps of steepest
-  descent of g; the attraction controller and the avoidance's side (tie) get the bearing to it instead of
-  the target's. With the segment free, or no path in the map, the robot aims at the target as before.
+  descent of g; the attraction controller, the avoidance's side (tie) and the free-way rule
+  (`fuzzyrules.sim.robust`) get the bearing to it instead of the target's. With the segment free, or no path
+  in the map, the robot aims at the target as before.
 
-The parameters are the scenario's `[map]` section; `enabled = false` gives the previous behaviour.
+The parameters are the scenario's `[map]` section, off by default: on clutter_30 and wall_gap (T1, seeds
+0-59) aiming at the waypoint gained nothing over the free-way rule alone and lost wall_gap layouts (README).
 """
 
 from __future__ import annotations
