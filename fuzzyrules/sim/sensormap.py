@@ -89,6 +89,7 @@ class SensorMap:
         self.dirty[np.unique(r[new])] = True
 
     def cell_of_rows(self, robots, x, y) -> np.ndarray:
+        """(M, 2) integer (row, col) of points (x[m], y[m]) in robot robots[m]'s grid, not clipped."""
         col = np.rint((x - self.origin[robots, 0]) / self.h).astype(int)
         row = np.rint((y - self.origin[robots, 1]) / self.h).astype(int)
         return np.stack([row, col], axis=1)
