@@ -168,22 +168,26 @@ rectangles = [[350.0, {lo}, 100.0, 20.0], [350.0, {hi}, 100.0, 20.0], [410.0, 20
 
 
 @pytest.mark.parametrize("kind", ["t1", "it2"])
-def test_a_target_parked_in_a_bay_is_approached_and_captured(kind):
+def test_a_target_parked_in_a_bay_is_approached_and_captured(kind, monkeypatch):
     """The reactive stack only avoids near the bay (obstacles within d_on all round the parked target) and times
     out; the escape's approach rule (a stopped target within the capture distance, the way to it free) drives
-    in. Before that rule the escape's boundary follower timed out here too (T1 and IT2)."""
+    in. Before that rule the escape's boundary follower timed out here too (T1 and IT2). (The free way of
+    `robust.WAY` drives in without the escape too: the reactive stack here is the one without it.)"""
     s, goal = _bay()
     world = s.build_world()
     assert plan(world, s.robot.start, goal, 35.0).feasible
     gap = float(clearance(Worlds.of(world, 1), np.array([[goal]]))[0][0]) - 35.0
     assert gap == pytest.approx(10.0)  # the parked target's body clearance: the back wall
     off = s.model_copy(update={"escape": Escape(enabled=False)})
-    result = simulate([off, s], [0, 0], Options(kind=kind))
-    without, m = result.metrics
+    with monkeypatch.context() as patch:
+        patch.setattr(robust, "WAY", 0.0)
+        without = simulate([off], [0], Options(kind=kind)).metrics[0]
+        result = simulate([s], [0], Options(kind=kind))
+    m = result.metrics[0]
     assert without["outcome"] == "timeout" and not without["collision"]
     assert m["outcome"] == "done" and m["min_clearance"] > 0, m
-    assert APPROACH in result.mode[:, 1]
-    end = result.pose[-1, 1, :2]
+    assert APPROACH in result.mode[:, 0]
+    end = result.pose[-1, 0, :2]
     assert np.hypot(*(end - np.array(goal))) < s.control.epsilon
 
 

@@ -15,14 +15,17 @@ from fuzzyrules.sim.loop import Options, simulate
 from fuzzyrules_cli.simulate import load, trajectory_csv
 
 SCENARIOS = ("fig13_safe_circle", "fig14_circle_obstacles", "fig15_sine_obstacles")
-# sha256sum out/NAME-KIND/trajectory.csv after `fuzzy simulate NAME -t KIND -o out/NAME-KIND` at commit 18391ca
+# sha256sum out/NAME-KIND/trajectory.csv after `fuzzy simulate NAME -t KIND -o out/NAME-KIND` at commit 18391ca;
+# fig14 and fig15 re-recorded in issue 14's free-way round (the robust stack attracts beside an obstacle when
+# the way toward the target is free: same outcomes and finish times; with robust.WAY = 0 the old digests,
+# 968b8729 / e56b0064 (T1) and 79b3f521 / effc13fd (IT2), come back bit for bit)
 DIGESTS = {
     "t1": ("259e6db3dd5582559cecd1cc41e3f949e557bb4863867d6fb0974af707bf0364",
-           "968b8729d4d3471ff8597bd97bcf3afdc45d1086fd654616b5a725fcb40b240d",
-           "e56b0064656c7d112d12d8313ad2dbf35eabcf8c7a9598d31508203ad5c94f61"),
+           "1c3191885e722192f080831eac4f016a92d0fed334b4a2f24c83d3f4fb940c63",
+           "49c750246139e1e55e6ec2d112920693bf156a29ab12737d2ec04e049f075589"),
     "it2": ("497be83c7a01668fa5ef7f0f09e6f1ae071f46f3b469ca55018f02a333addf9e",
-            "79b3f5219655018d6ae0454ff5e77616455cab3e530ce747182ba6cd45490c34",
-            "effc13fdc20ba2b4b0caa91b103764e55fcce66544848a66a99d3dfc90a599f0"),
+            "96416f22210bf6048372a8e49e66ae1a05afab5105758f7062e71830cbd83e14",
+            "f001e966a77c2725026f5e40a5216e1f6eeefe01ad60dcdd8e72cfcaeb167780"),
 }
 
 
