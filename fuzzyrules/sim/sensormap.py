@@ -25,8 +25,6 @@ The parameters are the scenario's `[map]` section, off by default: on clutter_30
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from fuzzyrules.robot.sensors import SensorModel
 
@@ -141,6 +139,10 @@ class SensorMap:
         return np.any(hit & ~ends, axis=1)
 
     def _plan(self, k: int, here: np.ndarray, goal: np.ndarray) -> None:
+        # scipy only here: the map is off by default and `fuzzy simulate`'s start-up counts (issue 20)
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import dijkstra
+
         free = ~self.blocked[k]
         for centre in (here, goal):
             cells = centre[None] + self.disc
