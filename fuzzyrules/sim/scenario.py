@@ -6,6 +6,7 @@ are relative to the scenario file.
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import re
 import tomllib
@@ -287,6 +288,13 @@ class Map(_Section):
     inflate: Annotated[float, Number, Field(ge=0, le=100, allow_inf_nan=False)] = 25.0  # mm blocked round a hit
     lookahead: Positive = 60.0  # mm along the plan to the waypoint
     replan: Positive = 0.5  # s, shortest time between two plans of a robot
+
+    @model_validator(mode="after")
+    def _planner_installed(self):
+        if self.enabled and importlib.util.find_spec("scipy") is None:
+            raise ValueError("the sensor map's planner needs scipy, which is not installed: "
+                             "pip install 'fuzzyrules[map]'")
+        return self
 
 
 class Scenario(_Section):

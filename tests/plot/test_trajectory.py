@@ -27,6 +27,9 @@ from fuzzyrules.sim.scenario import load_scenario, loads_scenario
 
 from ..conftest import ROOT
 
+# one worker runs the module: its module-scoped runs are made once, not once a worker
+pytestmark = pytest.mark.xdist_group("plot-trajectory")
+
 FIG14 = ROOT / "scenarios" / "fig14_circle_obstacles.toml"
 
 # Every obstacle kind (two discs, a plain and a rotated box, a polygon), on a short run.

@@ -16,6 +16,9 @@ from fuzzyrules.sim.planner import plan
 from fuzzyrules.sim.result import APPROACH, FOLLOW, TRACK
 from fuzzyrules.sim.scenario import Escape, ScenarioError, loads_scenario
 
+# one worker runs the module: its module-scoped runs are made once, not once a worker
+pytestmark = pytest.mark.xdist_group("escape")
+
 MODEL = robust.sensor_model(SensorModel())
 FAR = MODEL.d_max
 

@@ -12,6 +12,9 @@ from fuzzyrules.sim.target import path_points
 
 from ..conftest import ROOT
 
+# one worker runs the module: its module-scoped runs are made once, not once a worker
+pytestmark = pytest.mark.xdist_group("sim-loop")
+
 PAPER = ("fig13_safe_circle", "fig14_circle_obstacles", "fig15_sine_obstacles")
 
 

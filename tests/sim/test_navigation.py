@@ -23,6 +23,9 @@ from fuzzyrules.sim.scenario import load_scenario
 
 from ..conftest import ROOT, RULES_DIR
 
+# one worker runs the module: its module-scoped runs are made once, not once a worker
+pytestmark = pytest.mark.xdist_group("navigation")
+
 SEEDS = int(os.environ.get("FUZZYRULES_NAV_SEEDS", "2"))
 
 

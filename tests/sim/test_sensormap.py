@@ -108,3 +108,18 @@ def test_the_free_way_lets_a_robot_beside_obstacles_attract_where_it_timed_out(m
     assert before["outcome"] == "timeout" and not before["collision"]
     assert done["outcome"] == "done" and done["min_clearance"] > 0, done
 
+
+
+def test_the_map_without_scipy_is_a_located_error(monkeypatch):
+    """scipy is the `map` extra: `[map] enabled = true` without it says so at the key, not mid-run."""
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "scipy" else real(name, *a))
+    source = ('name = "m"\n[target]\nkind = "line"\nstart = [0.0, 0.0]\nend = [100.0, 0.0]\nspeed = 10.0\n'
+              '[robot]\nstart = [0.0, 100.0]\n[map]\nenabled = true\n')
+    with pytest.raises(ScenarioError) as info:
+        loads_scenario(source, "m.toml")
+    assert any("pip install 'fuzzyrules[map]'" in d.message for d in info.value.diagnostics)
+    monkeypatch.setattr(importlib.util, "find_spec", real)
+    assert loads_scenario(source, "m.toml").map.enabled

@@ -18,6 +18,9 @@ from fuzzyrules.study.store import StudyError
 
 from .helpers import SPEC, outputs, write_study
 
+# one worker runs the module: its module-scoped runs are made once, not once a worker
+pytestmark = pytest.mark.xdist_group("study-engine")
+
 
 def sweep(spec_path, out, chunk_size=3, **kw):
     spec, text = load_spec(spec_path)
