@@ -1,10 +1,10 @@
 """Compile the numba kernels the suite uses into the on-disk cache before pytest-xdist starts its workers.
 
-Cold (a fresh clone), the kernels take about 1.5 minutes of compiling. Left to the tests, each worker
+Cold (a fresh clone), the kernels take about 1.8 minutes of compiling. Left to the tests, each worker
 compiles the same kernels at the same time, once each; here they are compiled once, in two processes at
-once: the batch kernels (most of the time; the fused kernel is one compile that cannot be split, and
-the others share its parts) in one, the other kernels (the one-point path for 1-3 inputs, centroids) in
-the other. The workers then load them from the cache.
+once (about 70 s on two cores): the fused batch kernel (one compile that cannot be split) and what shares
+its parts in one, the other kernels (the one-point path for 1-3 inputs, the three-call batch in chunks,
+a centroid) in the other. The workers then load them from the cache.
 
 `python -m tests.warm PART` runs one part (the conftest starts both).
 """
@@ -67,11 +67,12 @@ def batch() -> None:
 
 
 def rest() -> None:
-    """The kernels apart from the fused batch: one point (1-3 inputs), the yardstick's three-call batch, a
+    """The kernels apart from the fused batch: one point (1-3 inputs), the three-call batch in chunks, a
     centroid."""
     import numpy as np
 
     import fuzzyrules
+    from fuzzyrules.compile.controller import COS_CHUNK
 
     attraction = fuzzyrules.load(RULES_DIR / "attraction.rules")
     small = fuzzyrules.loads(SMALL)
@@ -79,13 +80,13 @@ def rest() -> None:
         fuzzyrules.compile(attraction, "attraction", kind).point(100.0, 0.1)
         fuzzyrules.compile(small, "one", kind).point(0.3)
         fuzzyrules.compile(small, "three", kind).point(0.3, 0.4, 0.5)
-    # the three-call batch of the yardstick (tests/compile/test_point_and_threads.py): other argument types
-    # than the paper's controllers give in the other part
-    yardstick = fuzzyrules.load(ROOT / "benchmarks" / "yardstick.rules")
-    for name, kind, reducer in (("yardstick_t1", "t1", None), ("yardstick_it2", "it2", "eiasc")):
-        three_call = fuzzyrules.compile(yardstick, name, kind, reducer=reducer)
+    # the three-call batch of more points than a chunk: the chunks write into views of the whole batch's
+    # arrays, other argument types (non-contiguous) than the other part's small batches
+    n = 2 * COS_CHUNK + 1
+    for kind in ("t1", "it2"):
+        three_call = fuzzyrules.compile(attraction, "attraction", kind)
         three_call._packed = None
-        three_call.evaluate_interval({"d": np.array([100.0, 200.0]), "phi": np.array([0.1, -0.2])})
+        three_call.evaluate({"d": np.linspace(0.0, 700.0, n), "phi": np.zeros(n)})
     tipper = fuzzyrules.load(CASES_DIR / "tipper.rules")
     fuzzyrules.compile(tipper, "tipper", "t1").evaluate({"service": np.array([3.0]), "food": np.array([8.0])})
 
