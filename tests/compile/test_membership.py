@@ -718,8 +718,9 @@ def assert_consistent(kind, params):
         s2 = params["sigma1"] ** 2 + params["sigma2"] ** 2
         assert top == pytest.approx(height * math.exp(-((params["mean1"] - params["mean2"]) ** 2) / (2 * s2)))
         lo_m, hi_m = params["mean2"], params["mean1"]
-        grid = np.linspace(lo_m - (hi_m - lo_m), hi_m + (hi_m - lo_m), 201)
-        assert np.all(KERNELS[kind](grid, **params) <= top * (1 + 1e-9))
+        with np.errstate(under="ignore"):  # means a few ulps apart near 0: the grid's step is subnormal
+            grid = np.linspace(lo_m - (hi_m - lo_m), hi_m + (hi_m - lo_m), 201)
+            assert np.all(KERNELS[kind](grid, **params) <= top * (1 + 1e-9))
     else:
         assert top == height
 
@@ -734,6 +735,8 @@ CONSISTENCY = [(kind, params) for kind, params, _ in PEAKS + SUPPORTS] + [
     ("pishape",    {"a": 0, "b": 1, "c": 1, "d": 1}),
     ("rectangle",  {"a": 2, "b": 2, "height": 0.5}),
     ("gaussian2",  {"mean1": 1, "sigma1": 0, "mean2": 1, "sigma2": 0}),
+    # found by hypothesis: mean2 the smallest normal below mean1 = 0 (the grid of the peak check underflowed)
+    ("gaussian2",  {"mean1": 0.0, "sigma1": 0.0, "mean2": -2.2250738585072014e-308, "sigma2": 1.0}),
 ]  # fmt: skip
 
 
